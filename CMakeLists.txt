@@ -1,0 +1,130 @@
+cmake_minimum_required(VERSION 3.13)
+project(semantic_places)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic -Werror=uninitialized -Werror=maybe-uninitialized)
+
+find_package(catkin REQUIRED COMPONENTS
+  rosbag
+  roscpp
+  sensor_msgs
+)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc ml)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Eigen3 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  CATKIN_DEPENDS rosbag roscpp sensor_msgs
+)
+
+# ---------------------------------------------------------------------------------------------------------------------
+# Core library: pure C++ (STL, Eigen, OpenCV, yaml-cpp, nlohmann-json). Never linked against catkin libraries, and
+# linked with --no-undefined, so a stray ROS symbol fails the link (debian_ros_notes.md, section 4).
+add_library(${PROJECT_NAME}_core SHARED
+  src/core/adaboost.cpp
+  src/core/atomic_file.cpp
+  src/core/class_map.cpp
+  src/core/decision_list.cpp
+  src/core/evaluation.cpp
+  src/core/labelled_map.cpp
+  src/core/laser_features.cpp
+  src/core/laser_scan.cpp
+  src/core/place_classifier.cpp
+  src/core/place_model.cpp
+  src/core/polygon_approximation.cpp
+  src/core/scan_sequence.cpp
+  src/core/scan_simulator.cpp
+  src/core/training.cpp
+  src/core/world_config.cpp
+  src/core/world_generator.cpp
+  src/core/world_writer.cpp
+)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${EIGEN3_INCLUDE_DIRS})
+# OpenCV types appear in public headers (cv::Mat grids), so its imported targets are linked PUBLIC.
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp nlohmann_json::nlohmann_json pthread)
+set_target_properties(${PROJECT_NAME}_core PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+
+# ---------------------------------------------------------------------------------------------------------------------
+# ROS glue: conversions between ROS messages/bags and core types.
+add_library(${PROJECT_NAME}_ros
+  src/ros/bag_reader.cpp
+)
+target_include_directories(${PROJECT_NAME}_ros PUBLIC include)
+target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+
+# ---------------------------------------------------------------------------------------------------------------------
+# Tools: `rosrun semantic_places <tool> --help`.
+add_library(${PROJECT_NAME}_tool_common STATIC src/tools/tool_common.cpp)
+set(SEMANTIC_PLACES_TOOLS evaluate generate_world train)
+foreach(tool ${SEMANTIC_PLACES_TOOLS})
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+    nlohmann_json::nlohmann_json)
+endforeach()
+
+# Benchmarks (`make bench`): plain executables that print figures; not tests.
+set(SEMANTIC_PLACES_BENCHMARKS bench_boosting bench_features bench_simulator)
+foreach(bench ${SEMANTIC_PLACES_BENCHMARKS})
+  add_executable(${bench} src/bench/${bench}.cpp)
+  target_link_libraries(${bench} ${PROJECT_NAME}_core pthread)
+endforeach()
+
+# ---------------------------------------------------------------------------------------------------------------------
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS ${SEMANTIC_PLACES_BENCHMARKS} ${SEMANTIC_PLACES_TOOLS}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+install(DIRECTORY config
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+# ---------------------------------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(GTest REQUIRED)
+  set(SEMANTIC_PLACES_UNIT_TESTS
+    test_adaboost
+    test_class_map
+    test_decision_list
+    test_evaluation
+    test_labelled_map
+    test_laser_features
+    test_laser_scan
+    test_place_classifier
+    test_place_model
+    test_polygon_approximation
+    test_scan_sequence
+    test_scan_simulator
+    test_training
+    test_world_generator
+  )
+  foreach(t ${SEMANTIC_PLACES_UNIT_TESTS})
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} ${PROJECT_NAME}_core yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)
+  endforeach()
+  catkin_add_gtest(test_bag_reader test/unit/test_bag_reader.cpp)
+  target_include_directories(test_bag_reader SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_bag_reader ${PROJECT_NAME}_ros ${catkin_LIBRARIES} GTest::gtest_main)
+  # The tools as a user runs them: --help, exit codes, errors naming the file, no partial output.
+  catkin_add_gtest(test_tools test/unit/test_tools.cpp)
+  target_compile_definitions(test_tools PRIVATE TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_link_libraries(test_tools ${PROJECT_NAME}_core GTest::gtest_main)
+  add_dependencies(test_tools ${SEMANTIC_PLACES_TOOLS})
+endif()

@@ -1,0 +1,61 @@
+# semantic_places: the two set-up commands are `make demo` and `make test` (see README.md).
+# Everything builds into a catkin workspace inside the checkout (.ws/, git-ignored), with Debian's Python first on
+# PATH (a pyenv or venv python3 breaks catkin's configure step; debian_ros_notes.md, section 2).
+SHELL := /bin/bash
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+export PYTHONNOUSERSITE := 1
+
+WS       := $(CURDIR)/.ws
+JOBS     ?= 2
+DATA     ?= $(abspath $(CURDIR)/../shared/data)
+CATKIN   := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+            -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
+SETUP    := source $(WS)/devel/setup.bash
+# A private master and log folders for tests, so they never touch $HOME or another roscore.
+TEST_ENV := ROS_MASTER_URI=http://127.0.0.1:11611 ROS_IP=127.0.0.1 ROS_HOME=$(WS)/ros_home \
+            ROS_LOG_DIR=$(WS)/ros_home/log SEMANTIC_PLACES_DATA=$(DATA)
+
+.PHONY: all deps link-package build test checks demo bench clean help
+
+all: build
+
+help:
+	@echo "make deps   - install the Debian packages (apt; idempotent)"
+	@echo "make build  - build into .ws/ (then: source .ws/devel/setup.bash; rosrun semantic_places <tool>)"
+	@echo "make test   - deps + build + unit tests, rostests, catkin_lint, format and core checks"
+	@echo "make demo   - generate a building, train a classifier on it, evaluate it (data the package owns)"
+	@echo "make bench  - benchmarks (tables on stdout, JSON in bench_results/)"
+
+deps:
+	@bash dev/install_deps.sh
+
+# The workspace's package folder holds a link to each top-level entry of the checkout (not a link to the checkout
+# itself, which would contain .ws again and send rosrun's `find -L` round a loop).
+link-package:
+	@mkdir -p $(WS)/src/semantic_places
+	@for f in $$(ls -A $(CURDIR)); do \
+	  case "$$f" in .ws|.git) ;; *) ln -sfn $(CURDIR)/$$f $(WS)/src/semantic_places/$$f ;; esac; \
+	done
+	@find $(WS)/src/semantic_places -maxdepth 1 -xtype l -delete
+
+build: link-package
+	$(CATKIN) -j$(JOBS)
+
+checks: build
+	@$(SETUP) && bash dev/run_checks.sh $(WS)/build/test_results/static_checks
+
+test: deps build
+	rm -rf $(WS)/build/test_results
+	mkdir -p $(WS)/ros_home/log
+	-bash dev/run_checks.sh $(WS)/build/test_results/static_checks
+	$(SETUP) && $(TEST_ENV) $(CATKIN) run_tests -j1
+	catkin_test_results --verbose $(WS)/build/test_results
+
+demo: deps build
+	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/demo.sh $(CURDIR)/demo_out
+
+bench: deps build
+	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/bench.sh $(CURDIR)/bench_results
+
+clean:
+	rm -rf $(WS)

@@ -1,0 +1,98 @@
+/**
+ * @file place_model.h
+ * @brief The versioned, human-readable YAML model file of a place classifier (decision list of AdaBoost stages)
+ *        with everything needed to refuse a model that does not fit the running feature extractor.
+ *
+ * File layout (format_version 1); unknown keys are ignored, so later versions may add keys:
+ * @code{.yaml}
+ * format: semantic_places/place_model
+ * format_version: 1
+ * created_by: train 1.0                  # free text
+ * classes: [corridor, doorway, room]     # class index = position
+ * features:
+ *   set_id: laser_features/v1            # identity of the feature extractor
+ *   version: 1
+ *   count: 150
+ *   names: [...]                         # count names, in feature-vector order
+ *   config: {max_range: 30.0, ...}       # numeric extractor settings
+ * scanner: {max_range: 30, fov: 6.28, beams: 360}   # free key/values (strings)
+ * training: {seed: 1, ...}                           # free key/values (strings)
+ * decision_list:
+ *   order: [room, corridor, doorway]     # list order; the last class is the default
+ *   stages:                              # K - 1 stages
+ *     - positive: room
+ *       negatives: [corridor, doorway]   # the later classes, in order
+ *       calibration: {a: 0.8, b: -0.1}   # P = 1/(1+exp(-2(a F + b)))
+ *       rounds: 2                        # T = number of stumps
+ *       training_error: 0.01             # optional, at T
+ *       validation_error: 0.02           # optional, at T
+ *       stumps:                          # F(x) = sum alpha h(x), in this order
+ *         - {feature: 3, name: area, kind: threshold, polarity: 1, theta: 2.5, alpha: 0.4}
+ *         - {feature: 7, name: n_monitors, kind: interval, polarity: -1, theta_lo: 0.5, theta_hi: 2.5, alpha: 0.2}
+ * @endcode
+ * threshold: h = +1 if p f < p theta, else -1 (Rottmann et al. 2005, Eq. 1); interval: h = p if
+ * theta_lo < f < theta_hi, else -p (Eq. 2). Floating-point numbers are written in the shortest form that reads back
+ * to the same double (at most max_digits10 = 17 significant digits), so a reloaded model classifies bit-identically.
+ */
+#ifndef SEMANTIC_PLACES_CORE_PLACE_MODEL_H
+#define SEMANTIC_PLACES_CORE_PLACE_MODEL_H
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "semantic_places/core/decision_list.h"
+
+namespace semantic_places
+{
+/// Value of the "format" key.
+constexpr const char* PLACE_MODEL_FORMAT = "semantic_places/place_model";
+/// The format version this build writes and reads.
+constexpr int PLACE_MODEL_FORMAT_VERSION = 1;
+
+/// A place classifier with its provenance.
+struct PlaceModel
+{
+  std::string created_by = "semantic_places";                  ///< free text: tool and version
+  std::vector<std::string> classes;                            ///< must equal classifier.classes()
+  std::string feature_set_id;                                  ///< identity of the feature extractor
+  int feature_version = 0;                                     ///< version of that extractor
+  std::vector<std::string> feature_names;                      ///< in feature-vector order
+  std::vector<std::pair<std::string, double>> feature_config;  ///< numeric extractor settings
+  std::vector<std::pair<std::string, std::string>> scanner;    ///< free key/values the caller fills
+  std::vector<std::pair<std::string, std::string>> training;   ///< free key/values: data, seed, sizes, accuracy
+  DecisionList classifier;
+};
+
+/**
+ * Writes model as YAML to path atomically (temporary file in the same folder, then rename).
+ * @return false with "<path>: <problem>" in *error (if not null) when the model is inconsistent or writing fails.
+ */
+bool savePlaceModel(const std::string& path, const PlaceModel& model, std::string* error);
+
+/**
+ * Reads and checks a model file. Never throws: a missing, truncated, non-YAML, wrong-format, wrong-version or
+ * inconsistent file (feature index out of range, names count != count, unknown stage classes, alpha not finite...)
+ * returns false with "<path>: <where>: <problem>" in *error (if not null); *model is then unchanged.
+ */
+bool loadPlaceModel(const std::string& path, PlaceModel* model, std::string* error);
+
+/**
+ * The YAML text savePlaceModel writes.
+ * @return false with "<problem>" in *error when the model is inconsistent.
+ */
+bool placeModelToYaml(const PlaceModel& model, std::string* yaml, std::string* error);
+
+/// Parses YAML text like loadPlaceModel; source names the text in error messages ("<source>: ...").
+bool placeModelFromYaml(const std::string& yaml, const std::string& source, PlaceModel* model, std::string* error);
+
+/**
+ * Checks that a feature extractor with this set id and these feature names produces the vectors the model expects.
+ * @return false with a message naming the first mismatch in *error (if not null).
+ */
+bool checkFeatureCompatibility(const PlaceModel& model, const std::string& set_id,
+                               const std::vector<std::string>& names, std::string* error);
+
+}  // namespace semantic_places
+
+#endif  // SEMANTIC_PLACES_CORE_PLACE_MODEL_H

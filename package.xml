@@ -1,0 +1,28 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>semantic_places</name>
+  <version>0.1.0</version>
+  <description>
+    Semantic place classification (corridor, doorway, office, kitchen, ...) for mobile robots:
+    laser features boosted by AdaBoost into a decision list (Rottmann et al. 2005), with a ROS-free core.
+  </description>
+  <maintainer email="semantic-places@example.org">semantic_places developers</maintainer>
+  <license>BSD</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>roscpp</depend>
+  <depend>rosbag</depend>
+  <depend>sensor_msgs</depend>
+  <depend>libopencv-dev</depend>
+  <depend>yaml-cpp</depend>
+  <depend>nlohmann-json3-dev</depend>
+  <depend>eigen</depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
+
+  <export>
+  </export>
+</package>

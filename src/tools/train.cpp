@@ -1,0 +1,330 @@
+// train: simulates scans on labelled maps (Rottmann et al. trained on scans simulated in the building's map) and/or
+// takes labelled real scans, extracts the laser features, trains the AdaBoost decision list and writes the model.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "semantic_places/core/decision_list.h"
+#include "semantic_places/core/place_classifier.h"
+#include "semantic_places/core/place_model.h"
+#include "semantic_places/core/scan_sequence.h"
+#include "semantic_places/core/training.h"
+#include "tool_common.h"
+
+using namespace semantic_places;
+using tools::ArgParser;
+
+namespace
+{
+double secondsSince(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string joined(const std::vector<std::string>& v, const char* sep = ",")
+{
+  std::string s;
+  for (std::size_t i = 0; i < v.size(); ++i)
+  {
+    s += (i ? sep : "") + v[i];
+  }
+  return s;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ArgParser args("train",
+                 "Trains the laser place classifier (AdaBoost decision list) and writes a model file.\n"
+                 "Examples come from scans simulated on labelled maps (--maps) and/or labelled real scans "
+                 "(--scans).");
+  args.option("maps", "MAP.yaml", "labelled maps (map_server YAML with a labels section) to simulate scans in", "",
+              true);
+  args.option("scans", "S.jsonl", "labelled scan sequences (*.scans.jsonl) to add as examples", "", true);
+  args.option("out", "MODEL.yaml", "model file to write", "", false, true);
+  args.option("classes", "a,b,c",
+              "classes to learn, in this order (default: every class of the data after --class-map)");
+  args.option("class-map", "MAP", "rename classes first: 'office=room,kitchen=room', a YAML file or '{a: b}'");
+  args.option("seed", "N", "seed of sampling and of the validation split", "1");
+  args.option("samples", "N", "scans to simulate over all maps, shared by labelled area (Rottmann: 38,500)", "38500");
+  args.option("fov", "DEG", "scanner field of view, degrees (the robot's own scanner!)", "360");
+  args.option("beams", "N", "scanner beam count", "360");
+  args.option("max-range", "M", "scanner max range L_max, metres (also the beam rules' L_max at run time)", "20");
+  args.option("noise", "M", "Gaussian range noise of the simulated scans, metres", "0.01");
+  args.option("robot-radius", "M", "clearance of sampled poses to the nearest obstacle, metres", "0.2");
+  args.flag("balance", "simulate equal numbers of scans per class (default: in proportion to area)");
+  args.option("clutter", "D",
+              "augmentation: random rectangular obstacles per m^2 drawn into the free cells of --clutter-classes "
+              "before simulating (0 = off; the maps lack furniture the real robot sees)",
+              "0");
+  args.option("clutter-size", "MIN,MAX", "side lengths of the clutter obstacles, metres", "0.1,0.6");
+  args.option("clutter-classes", "a,b", "classes (after --class-map) that get clutter", "room");
+  args.option("clutter-realisations", "K", "independent clutter draws per map (the samples are split among them)", "1");
+  args.option("dropout", "P", "augmentation: probability that a simulated beam reports no return (0 = off)", "0");
+  args.option("rounds", "T", "maximum boosting rounds per binary classifier", "500");
+  args.flag("fixed-rounds", "keep all rounds instead of T at the minimum of the validation error");
+  args.option("order", "ORDER", "decision-list order: 'heuristic', 'exhaustive' or the class names 'a,b,c'",
+              "heuristic");
+  args.option("weak", "KIND", "weak classifiers: 'threshold' (Eq. 1) or 'interval' (Eq. 2, a superset)", "threshold");
+  args.option("validation-fraction", "F", "share of each class held out to choose T, the order and calibration",
+              "0.25");
+  args.option("threads", "N", "worker threads", "2");
+  int code = 0;
+  if (!args.parse(argc, argv, &code))
+  {
+    return code;
+  }
+  const auto bad = [](const std::string& msg)
+  {
+    std::cerr << "train: error: " << msg << "\n";
+    return tools::EXIT_BAD_INPUT;
+  };
+  const auto maps = args.getAll("maps");
+  const auto scan_files = args.getAll("scans");
+  if (maps.empty() && scan_files.empty())
+  {
+    return bad("give --maps and/or --scans");
+  }
+  long long seed = 0, samples = 0, beams = 0, rounds = 0, threads = 0, realisations = 0;
+  double fov_deg = 0, max_range = 0, noise = 0, radius = 0, vfrac = 0, clutter = 0, dropout = 0;
+  if (!args.getInt("seed", &seed) || !args.getInt("samples", &samples) || !args.getInt("beams", &beams) ||
+      !args.getInt("rounds", &rounds) || !args.getInt("threads", &threads) || !args.getDouble("fov", &fov_deg) ||
+      !args.getDouble("max-range", &max_range) || !args.getDouble("noise", &noise) ||
+      !args.getDouble("robot-radius", &radius) || !args.getDouble("validation-fraction", &vfrac) ||
+      !args.getDouble("clutter", &clutter) || !args.getDouble("dropout", &dropout) ||
+      !args.getInt("clutter-realisations", &realisations))
+  {
+    return tools::EXIT_BAD_INPUT;
+  }
+  if (samples < 0 || beams < 2 || rounds < 1 || threads < 1 || !(fov_deg > 0 && fov_deg <= 360) || !(max_range > 0) ||
+      !(noise >= 0) || !(radius >= 0) || !(vfrac >= 0 && vfrac < 1))
+  {
+    return bad(
+        "out of range: need samples >= 0, beams >= 2, rounds >= 1, threads >= 1, 0 < fov <= 360, "
+        "max-range > 0, noise >= 0, robot-radius >= 0, 0 <= validation-fraction < 1");
+  }
+  std::string err;
+  ClassMap class_map;
+  if (args.has("class-map") && !ClassMap::fromArgument(args.get("class-map"), &class_map, &err))
+  {
+    return bad("--class-map: " + err);
+  }
+
+  // The scanner to simulate, and the matching beam rules.
+  MapSamplingSettings settings;
+  settings.sensor.fov = fov_deg * M_PI / 180.0;
+  settings.sensor.beams = static_cast<int>(beams);
+  settings.sensor.max_range = max_range;
+  settings.sensor.range_noise_sigma = noise;
+  settings.sensor.no_return = NoReturnEncoding::POSITIVE_INFINITY;
+  settings.sampling.robot_radius = radius;
+  settings.sampling.balance_classes = args.has("balance");
+  settings.samples = static_cast<std::size_t>(samples);
+  settings.threads = static_cast<int>(threads);
+  if (!settings.sensor.validate(&err))
+  {
+    return bad(err);
+  }
+  AugmentationOptions& aug = settings.augmentation;
+  aug.clutter_density = clutter;
+  aug.clutter_classes = tools::splitList(args.get("clutter-classes"));
+  aug.clutter_realisations = static_cast<int>(std::clamp<long long>(realisations, 0, 1001));
+  aug.dropout = dropout;
+  {
+    const auto sizes = tools::splitList(args.get("clutter-size"));
+    std::size_t used_a = 0, used_b = 0;
+    try
+    {
+      if (sizes.size() != 2)
+      {
+        throw std::invalid_argument("two values");
+      }
+      aug.clutter_min_size = std::stod(sizes[0], &used_a);
+      aug.clutter_max_size = std::stod(sizes[1], &used_b);
+      if (used_a != sizes[0].size() || used_b != sizes[1].size())
+      {
+        throw std::invalid_argument("trailing characters");
+      }
+    }
+    catch (const std::exception&)
+    {
+      return bad("--clutter-size wants MIN,MAX in metres, not '" + args.get("clutter-size") + "'");
+    }
+  }
+  if (!aug.validate(&err))
+  {
+    return bad("--clutter/--dropout: " + err);
+  }
+  ScanPolicy policy;
+  policy.max_range = max_range;
+  const LaserFeatureExtractor extractor;
+
+  // Classes: given, or everything the data has after the class map.
+  Dataset data;
+  std::vector<ScanSequence> sequences(scan_files.size());
+  for (std::size_t i = 0; i < scan_files.size(); ++i)
+  {
+    if (!readScanSequence(scan_files[i], &sequences[i], &err))
+    {
+      return bad(err);
+    }
+  }
+  if (args.has("classes"))
+  {
+    data.class_names = tools::splitList(args.get("classes"));
+  }
+  else
+  {
+    if (!maps.empty() && !classesOfMaps(maps, class_map, &data.class_names, &err))
+    {
+      return bad(err);
+    }
+    for (const auto& seq : sequences)
+    {
+      for (const auto& kv : seq.labelCounts())
+      {
+        const std::string& name = class_map.apply(kv.first);
+        if (name != UNLABELLED_CLASS &&
+            std::find(data.class_names.begin(), data.class_names.end(), name) == data.class_names.end())
+        {
+          data.class_names.push_back(name);
+        }
+      }
+    }
+  }
+  if (data.class_names.size() < 2)
+  {
+    return bad("need at least two classes, have '" + joined(data.class_names) + "'");
+  }
+  std::cout << "train: classes " << joined(data.class_names, ", ") << "; " << extractor.size() << " features ("
+            << extractor.featureSetId() << ")\n";
+
+  const auto t0 = std::chrono::steady_clock::now();
+  SkipCounts skipped;
+  auto progress = [](const std::string& msg) { std::cout << "  " << msg << std::endl; };
+  if (!maps.empty())
+  {
+    std::cout << "train: simulating " << samples << " scans (" << fov_deg << " deg, " << beams << " beams, "
+              << max_range << " m) on " << maps.size() << " map(s)" << std::endl;
+    if (!datasetFromMaps(maps, class_map, settings, extractor, policy, static_cast<uint64_t>(seed), &data, &skipped,
+                         &err, progress))
+    {
+      return bad(err);
+    }
+  }
+  for (std::size_t i = 0; i < sequences.size(); ++i)
+  {
+    const std::size_t before = data.size();
+    if (!datasetFromSequence(sequences[i], class_map, extractor, policy, &data, &skipped, &err))
+    {
+      return bad(scan_files[i] + ": " + err);
+    }
+    std::cout << "  " << scan_files[i] << ": " << data.size() - before << " labelled real scans" << std::endl;
+  }
+  std::vector<std::size_t> per_class(data.class_names.size(), 0);
+  for (int l : data.labels)
+  {
+    ++per_class[static_cast<std::size_t>(l)];
+  }
+  std::cout << "train: " << data.size() << " examples in " << std::fixed << std::setprecision(1) << secondsSince(t0)
+            << " s (";
+  for (std::size_t k = 0; k < per_class.size(); ++k)
+  {
+    std::cout << (k ? ", " : "") << data.class_names[k] << " " << per_class[k];
+    if (per_class[k] < 2)
+    {
+      std::cout << ")\n";
+      return bad("class '" + data.class_names[k] + "' has fewer than 2 examples; drop it with --classes or map it");
+    }
+  }
+  std::cout << "); skipped: " << skipped.unlabelled << " unlabelled, " << skipped.unknown_class << " other classes, "
+            << skipped.invalid_scan << " invalid" << std::endl;
+
+  DecisionListConfig config;
+  config.boosting.max_rounds = static_cast<int>(rounds);
+  config.boosting.select_rounds_by_validation = !args.has("fixed-rounds");
+  config.boosting.threads = static_cast<int>(threads);
+  config.boosting.validation_fraction = vfrac;
+  config.boosting.seed = static_cast<uint64_t>(seed);
+  config.boosting.progress_every = 100;
+  const std::string weak = args.get("weak");
+  if (weak == "interval")
+  {
+    config.boosting.interval_all_features = true;
+  }
+  else if (weak != "threshold")
+  {
+    return bad("--weak must be 'threshold' or 'interval', not '" + weak + "'");
+  }
+  const std::string order = args.get("order");
+  if (!parseOrderSelection(order, &config.order_selection) || config.order_selection == OrderSelection::GIVEN)
+  {
+    config.order_selection = OrderSelection::GIVEN;
+    config.order = tools::splitList(order);
+  }
+
+  PlaceModel model;
+  DecisionListReport report;
+  const auto t1 = std::chrono::steady_clock::now();
+  try
+  {
+    model.classifier = DecisionList::train(data, Dataset(), config, progress, &report);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    return bad(e.what());
+  }
+  const double train_seconds = secondsSince(t1);
+
+  model.created_by = "semantic_places train";
+  model.classes = model.classifier.classes();
+  model.feature_set_id = extractor.featureSetId();
+  model.feature_version = LaserFeatureExtractor::VERSION;
+  model.feature_names = extractor.names();
+  model.feature_config = extractor.config().toKeyValues();
+  model.scanner = scannerToModel(settings.sensor, radius);
+  std::ostringstream va;
+  va.precision(6);
+  va << report.validation_accuracy;
+  model.training = {
+      {"maps", joined(maps)},
+      {"scans", joined(scan_files)},
+      {"class_map", class_map.toString()},
+      {"seed", std::to_string(seed)},
+      {"examples", std::to_string(data.size())},
+      {"training_examples", std::to_string(report.num_training)},
+      {"validation_examples", std::to_string(report.num_validation)},
+      {"order_selection", orderSelectionName(config.order_selection)},
+      {"weak_classifiers", weak},
+      {"max_rounds", std::to_string(rounds)},
+      {"clutter_density", args.get("clutter")},
+      {"clutter_size", args.get("clutter-size")},
+      {"clutter_classes", args.get("clutter-classes")},
+      {"clutter_realisations", std::to_string(realisations)},
+      {"dropout", args.get("dropout")},
+      {"validation_accuracy", va.str()},
+  };
+  if (!savePlaceModel(args.get("out"), model, &err))
+  {
+    std::cerr << "train: error: " << err << "\n";
+    return tools::EXIT_FAILURE_OTHER;
+  }
+  std::cout << "train: decision list";
+  for (int k : report.order)
+  {
+    std::cout << " " << model.classes[static_cast<std::size_t>(k)];
+  }
+  std::cout << "; rounds per stage";
+  for (const auto& s : model.classifier.stages())
+  {
+    std::cout << " " << s.booster.rounds();
+  }
+  std::cout << "; validation accuracy " << std::setprecision(2) << 100.0 * report.validation_accuracy << " % on "
+            << report.num_validation << " held-out examples; trained in " << train_seconds << " s\n";
+  std::cout << "train: wrote " << args.get("out") << "\n";
+  return tools::EXIT_OK;
+}

@@ -1,0 +1,141 @@
+// The command-line tools as a user meets them: --help, exit code 2 with the file named on bad input, no partial
+// output, and a real train -> evaluate round trip on a small map written here.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "semantic_places/core/labelled_map.h"
+
+namespace
+{
+struct Result
+{
+  int code = -1;
+  std::string output;  ///< stdout and stderr
+};
+
+Result run(const std::string& tool, const std::string& args)
+{
+  const std::string cmd = std::string(TOOLS_DIR) + "/" + tool + " " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p)
+  {
+    return r;
+  }
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
+  {
+    r.output.append(buf.data(), n);
+  }
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool exists(const std::string& p)
+{
+  return access(p.c_str(), F_OK) == 0;
+}
+
+// Corridor (bottom) and office (top) joined by a doorway, 12 x 6 m at 0.05 m.
+std::string writeMap(const std::string& dir)
+{
+  using semantic_places::CellState;
+  cv::Mat states(120, 240, CV_8UC1, cv::Scalar(static_cast<int>(CellState::OCCUPIED)));
+  cv::Mat labels(120, 240, CV_8UC1, cv::Scalar(0));
+  states(cv::Rect(2, 80, 236, 38)).setTo(static_cast<int>(CellState::FREE));
+  labels(cv::Rect(2, 80, 236, 38)).setTo(1);
+  states(cv::Rect(2, 2, 236, 70)).setTo(static_cast<int>(CellState::FREE));
+  labels(cv::Rect(2, 2, 236, 70)).setTo(4);
+  semantic_places::LabelledMap map;
+  std::string err;
+  EXPECT_TRUE(semantic_places::LabelledMap::create(states, labels, 0.05, 0.0, 0.0, 0.0,
+                                                   {{1, "corridor"}, {4, "office"}}, &map, &err))
+      << err;
+  EXPECT_TRUE(map.save(dir, &err)) << err;
+  return dir + "/map.yaml";
+}
+
+TEST(Tools, HelpExitsZeroAndListsTheOptions)
+{
+  for (const char* tool : {"train", "evaluate", "generate_world"})
+  {
+    const Result r = run(tool, "--help");
+    EXPECT_EQ(r.code, 0) << tool << ": " << r.output;
+    EXPECT_NE(r.output.find("usage:"), std::string::npos) << tool;
+  }
+  EXPECT_NE(run("train", "--help").output.find("--class-map"), std::string::npos);
+}
+
+TEST(Tools, BadArgumentsExitTwo)
+{
+  EXPECT_EQ(run("train", "--no-such-option").code, 2);
+  EXPECT_EQ(run("train", "--maps x.yaml").code, 2) << "--out is required";
+  EXPECT_EQ(run("evaluate", "--model").code, 2);
+  const Result r = run("train", "--maps m.yaml --out o.yaml --beams many");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--beams"), std::string::npos) << r.output;
+}
+
+TEST(Tools, MissingInputIsNamedAndNothingIsWritten)
+{
+  const std::string out = testing::TempDir() + "tools_missing_model.yaml";
+  std::remove(out.c_str());
+  const Result r = run("train", "--maps /nonexistent/map.yaml --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/map.yaml"), std::string::npos) << r.output;
+  EXPECT_FALSE(exists(out));
+}
+
+TEST(Tools, TrainThenEvaluateOnASmallMap)
+{
+  const std::string dir = testing::TempDir() + "tools_roundtrip";
+  const std::string map = writeMap(dir);
+  const std::string model = dir + "/model.yaml";
+  const Result t = run("train", "--maps " + map + " --out " + model +
+                                    " --samples 600 --beams 90 --max-range 10 --rounds 30 --robot-radius 0.15"
+                                    " --class-map office=room --seed 3 --threads 1");
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_NE(t.output.find("wrote"), std::string::npos);
+  ASSERT_TRUE(exists(model));
+
+  const Result e =
+      run("evaluate", "--model " + model + " --maps " + map + " --samples 300 --seed 9 --class-map office=room --json");
+  ASSERT_EQ(e.code, 0) << e.output;
+  const auto j = nlohmann::json::parse(e.output);
+  for (const char* key : {"accuracy", "per_class", "confusion", "classes", "n", "skipped"})
+  {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["n"].get<int>(), 300);
+  EXPECT_EQ(j["classes"], nlohmann::json({"corridor", "room"}));
+  // A corridor 2 m wide and a 3.5 m deep room are easy to tell apart: anything near chance is a bug.
+  EXPECT_GT(j["accuracy"].get<double>(), 0.85);
+
+  // Unknown ground-truth classes are skipped and counted, not scored: without the class map "office" is unknown.
+  const Result u = run("evaluate", "--model " + model + " --maps " + map + " --samples 200 --seed 9 --json");
+  ASSERT_EQ(u.code, 0) << u.output;
+  const auto ju = nlohmann::json::parse(u.output);
+  EXPECT_GT(ju["skipped"]["unknown_class"].get<int>(), 0);
+  EXPECT_EQ(ju["n"].get<int>() + ju["skipped"]["unknown_class"].get<int>(), 200);
+}
+
+TEST(Tools, CorruptModelIsRefusedWithTheFileNamed)
+{
+  const std::string path = testing::TempDir() + "tools_corrupt_model.yaml";
+  std::ofstream(path) << "format: semantic_places/place_model\nformat_version: 1\nclasses: [a, b\n";
+  const Result r = run("evaluate", "--model " + path + " --maps /nonexistent.yaml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
+}
+
+}  // namespace

@@ -10,19 +10,32 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Werror=uninitialized -Werror=maybe-uninitialized)
 
 find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs
+  message_generation
+  nav_msgs
   rosbag
   roscpp
   sensor_msgs
+  std_msgs
+  tf2_msgs
 )
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc ml)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED)
 
+add_message_files(FILES
+  LaserFeatures.msg
+  ObjectDetection.msg
+  ObjectDetections.msg
+  PlaceClassification.msg
+)
+generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS rosbag roscpp sensor_msgs
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs rosbag roscpp sensor_msgs std_msgs tf2_msgs
 )
 
 # ---------------------------------------------------------------------------------------------------------------------

@@ -522,12 +522,32 @@ DecisionList DecisionList::train(const Dataset& train, const Dataset& validation
   }
   else if (config.order_selection == OrderSelection::HEURISTIC)
   {
-    // One-vs-rest classifier per class; increasing error (best-recognised class first).
+    // One-vs-rest classifier per class; increasing error (best-recognised class first). The error is the balanced
+    // one, (false-negative rate + false-positive rate) / 2 on the scoring rows: the plain error rate of a rare class
+    // (doorways are a few % of the scans) is small however badly it is recognised, and would put it first, the
+    // order that Mozos et al. (RAS 2007) and Rottmann's Table 3 found worst.
     for (int c = 0; c < num_classes; ++c)
     {
-      const BinaryTrainingRecord& rec = cache.get(c, all).record();
-      const double err = data.validation != nullptr ? rec.selectedValidationError() : rec.selectedTrainingError();
-      one_vs_rest.push_back(std::isnan(err) ? 1.0 : err);
+      const BinaryBooster& booster = cache.get(c, all);
+      std::size_t pos = 0, neg = 0, fn = 0, fp = 0;
+      for (std::uint32_t r : data.scoring_rows)
+      {
+        const bool positive = data.scoring->labels[r] == c;
+        const bool said_positive = booster.classify(data.scoring->row(r)) > 0;
+        (positive ? pos : neg) += 1;
+        if (positive && !said_positive)
+        {
+          ++fn;
+        }
+        else if (!positive && said_positive)
+        {
+          ++fp;
+        }
+      }
+      const double err = (pos == 0 || neg == 0) ? 1.0
+                                                : 0.5 * (static_cast<double>(fn) / static_cast<double>(pos) +
+                                                         static_cast<double>(fp) / static_cast<double>(neg));
+      one_vs_rest.push_back(err);
     }
     order.resize(static_cast<std::size_t>(num_classes));
     for (int c = 0; c < num_classes; ++c)

@@ -112,6 +112,33 @@ TEST(DecisionList, HeuristicOrderSortsByOneVsRestError)
   EXPECT_EQ(list.order().front(), 0);
 }
 
+TEST(DecisionList, HeuristicOrderIsNotFooledByARareClass)
+{
+  // Class 2 is rare (3 %) and hard (its feature overlaps the others by half); class 0 is common and easy. The plain
+  // one-vs-rest error rate of the rare class is tiny just because it is rare; the balanced error ranks it last.
+  Dataset train, validation;
+  for (Dataset* d : {&train, &validation})
+  {
+    d->feature_names = {"f0", "f1"};
+    d->class_names = {"common_easy", "common", "rare_hard"};
+  }
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (Dataset* d : {&train, &validation})
+  {
+    for (int i = 0; i < 2000; ++i)
+    {
+      const int c = i % 100 < 3 ? 2 : (i % 2 == 0 ? 0 : 1);
+      float x[2] = {u(rng) + (c == 0 ? 0.95f : 0.0f), u(rng) + (c == 2 ? 0.0f : 0.5f)};
+      d->add(x, c);
+    }
+  }
+  DecisionListReport report;
+  const DecisionList list = DecisionList::train(train, validation, smallConfig(20), ProgressCallback(), &report);
+  EXPECT_EQ(list.order().front(), 0);
+  EXPECT_GT(report.one_vs_rest_error[2], report.one_vs_rest_error[0]);
+}
+
 TEST(DecisionList, ProbabilitiesFollowTheListFormulaAndSumToOne)
 {
   const Dataset train = blobs(4, 80, 5, 1.5f, 6);

@@ -13,7 +13,8 @@
  *    accuracy on the validation set; the binary classifier of each (positive class, set of remaining classes) is
  *    trained once and shared by all orders that need it (at most K 2^(K-1) - K binaries). Only for K <= 7.
  *  - HEURISTIC (Rottmann: "sorts the classifiers in increasing order according to their classification rate"): one
- *    one-vs-rest classifier per class, sorted by increasing validation error, i.e. the best-recognised class first.
+ *    one-vs-rest classifier per class, sorted by increasing balanced validation error ((FNR + FPR) / 2, so that a
+ *    rare class is not ranked first merely for being rare), i.e. the best-recognised class first.
  *    We read the paper this way because its Table 2 lists the binary classifiers in exactly that order (lab 0.99%,
  *    ..., office 7.31%) and because the orders with the hardest class (doorway) first are the worst ones in its
  *    Table 3; the class with the highest one-vs-rest error is therefore last (the default class). Ties: lower
@@ -66,15 +67,16 @@ struct DecisionStage
 /// What DecisionList::train did (for logs and the model file's training section).
 struct DecisionListReport
 {
-  std::vector<int> order;                 ///< chosen order of class indices (K entries)
-  double validation_accuracy = 0.0;       ///< hard-label accuracy of the chosen list on the scoring set
-  bool scored_on_training_data = false;   ///< true when no validation data existed and the training set was used
-  std::size_t num_training = 0;           ///< rows used to train
-  std::size_t num_validation = 0;         ///< rows used to validate (0: none)
-  std::size_t binaries_trained = 0;       ///< distinct binary classifiers trained
-  std::size_t orders_evaluated = 0;       ///< orders scored (EXHAUSTIVE: K!)
-  std::vector<double> one_vs_rest_error;  ///< HEURISTIC: validation error of "class c vs all others", per class
-  double seconds = 0.0;                   ///< wall time of train()
+  std::vector<int> order;                ///< chosen order of class indices (K entries)
+  double validation_accuracy = 0.0;      ///< hard-label accuracy of the chosen list on the scoring set
+  bool scored_on_training_data = false;  ///< true when no validation data existed and the training set was used
+  std::size_t num_training = 0;          ///< rows used to train
+  std::size_t num_validation = 0;        ///< rows used to validate (0: none)
+  std::size_t binaries_trained = 0;      ///< distinct binary classifiers trained
+  std::size_t orders_evaluated = 0;      ///< orders scored (EXHAUSTIVE: K!)
+  std::vector<double>
+      one_vs_rest_error;  ///< HEURISTIC: balanced validation error of "class c vs all others", per class
+  double seconds = 0.0;   ///< wall time of train()
 };
 
 /**

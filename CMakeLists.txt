@@ -79,6 +79,11 @@ add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 # ---------------------------------------------------------------------------------------------------------------------
 # Tools: `rosrun semantic_places <tool> --help`.
 add_library(${PROJECT_NAME}_tool_common STATIC src/tools/tool_common.cpp)
+# Where the tools find the package's config files: the source tree (devel space), then the install space.
+target_compile_definitions(${PROJECT_NAME}_tool_common PRIVATE
+  SEMANTIC_PLACES_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  SEMANTIC_PLACES_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/config"
+)
 set(SEMANTIC_PLACES_TOOLS evaluate generate_world train)
 foreach(tool ${SEMANTIC_PLACES_TOOLS})
   add_executable(${tool} src/tools/${tool}.cpp)

@@ -423,8 +423,8 @@ RankStump locateStump(const Index* order, const std::uint8_t* cut, const double*
  * Converts ranks to Eq. 1 / Eq. 2 parameters. value_at(k) is the feature value at rank k. A range touching an end
  * is an Eq. 1 stump: a prefix "inside" vote below the cut is p = inside; a suffix is p = -inside.
  */
-template <typename ValueAt>
-WeakClassifier rankStumpToWeak(const RankStump& rs, std::size_t n, int feature, ValueAt value_at)
+template <typename CutAfter>
+WeakClassifier rangeToWeak(const RankStump& rs, std::size_t n, int feature, CutAfter cut_after)
 {
   WeakClassifier w;
   w.feature = feature;
@@ -432,22 +432,29 @@ WeakClassifier rankStumpToWeak(const RankStump& rs, std::size_t n, int feature, 
   {
     w.kind = WeakLearnerKind::THRESHOLD;
     w.polarity = rs.inside;
-    w.theta = cutBetween(value_at(rs.last), value_at(rs.last + 1));
+    w.theta = cut_after(rs.last);
   }
   else if (rs.last + 1 == n)
   {
     w.kind = WeakLearnerKind::THRESHOLD;
     w.polarity = -rs.inside;
-    w.theta = cutBetween(value_at(rs.first - 1), value_at(rs.first));
+    w.theta = cut_after(rs.first - 1);
   }
   else
   {
     w.kind = WeakLearnerKind::INTERVAL;
     w.polarity = rs.inside;
-    w.theta_lo = cutBetween(value_at(rs.first - 1), value_at(rs.first));
-    w.theta_hi = cutBetween(value_at(rs.last), value_at(rs.last + 1));
+    w.theta_lo = cut_after(rs.first - 1);
+    w.theta_hi = cut_after(rs.last);
   }
   return w;
+}
+
+/// rangeToWeak over ranks: the cut after rank k lies between the values at ranks k and k + 1.
+template <typename ValueAt>
+WeakClassifier rankStumpToWeak(const RankStump& rs, std::size_t n, int feature, ValueAt value_at)
+{
+  return rangeToWeak(rs, n, feature, [&](std::size_t k) { return cutBetween(value_at(k), value_at(k + 1)); });
 }
 
 /// Up to four features of one family swept together.
@@ -539,6 +546,207 @@ void sweepBlock(const FeatureBlock& block, const Index* order, const std::uint8_
   }
 }
 
+// --------------------------------------------------------------------------------------------------------------
+// Histogram variant (boosting.md section 3): quantile bins per feature, per round one pass of uint8 codes against
+// the signed weights d_i y_i (the bin sums s_b), then the sweeps above over the bins instead of the ranks.
+
+constexpr int MAX_HISTOGRAM_BINS = 256;
+
+/**
+ * Quantile bins of one feature from its sorted ranks: order/cut are the local sorted order and cut flags (n
+ * entries), value_at(k) the value at rank k. Tied values (ranks without a cut between them) always share a bin; a
+ * bin is closed after a tie group when it holds at least its share remaining / bins_left of the rows, or when
+ * every group left can still get its own bin (so a feature with <= max_bins distinct values gets one bin each).
+ * Writes code[order[k]] = bin of rank k and edge[b] = the cut between bins b and b + 1 (the midpoint between the
+ * largest value of bin b and the smallest of bin b + 1, as in the exact search); returns the number of bins.
+ */
+template <typename Index, typename ValueAt>
+int quantiseFeature(const Index* order, const std::uint8_t* cut, std::size_t n, int max_bins, ValueAt value_at,
+                    std::uint8_t* code, double* edge)
+{
+  if (n == 0)
+  {
+    return 0;
+  }
+  std::size_t groups_left = 1;
+  for (std::size_t k = 0; k + 1 < n; ++k)
+  {
+    groups_left += cut[k] != 0 ? 1 : 0;
+  }
+  std::size_t bins_left = static_cast<std::size_t>(max_bins);
+  std::size_t remaining = n;
+  std::size_t in_bin = 0;
+  int bin = 0;
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    code[order[k]] = static_cast<std::uint8_t>(bin);
+    ++in_bin;
+    if (k + 1 == n || cut[k] == 0)
+    {
+      continue;
+    }
+    --groups_left;  // groups after this one (>= 1 here); with bins_left = 1 neither test holds before the end
+    if (groups_left < bins_left || in_bin * bins_left >= remaining)
+    {
+      edge[bin] = cutBetween(value_at(k), value_at(k + 1));
+      remaining -= in_bin;
+      --bins_left;
+      in_bin = 0;
+      ++bin;
+    }
+  }
+  return bin + 1;
+}
+
+/// Adds d_i y_i to the bin of row i for B features at once (hist[b * 256 + code]), streaming the codes.
+template <int B>
+void accumulateBins(const std::uint8_t* const* codes, const double* wy, std::size_t n, double* hist)
+{
+  const std::uint8_t* c[B];
+  double* h[B];
+  for (int b = 0; b < B; ++b)
+  {
+    c[b] = codes[b];
+    h[b] = hist + b * MAX_HISTOGRAM_BINS;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double w = wy[i];
+#pragma GCC unroll 4
+    for (int b = 0; b < B; ++b)
+    {
+      h[b][c[b][i]] += w;
+    }
+  }
+}
+
+/**
+ * The best stump over the bin sums s[0 .. num_bins-1] (every bin edge is a cut): the sweeps of locateStump with
+ * bins for ranks, hence the same comparisons and tie-breaking. Returns r (-Inf when there is no cut).
+ */
+double scanBins(const double* s, std::size_t num_bins, bool interval, RankStump* out)
+{
+  *out = RankStump();
+  if (num_bins < 2)
+  {
+    return -INF;
+  }
+  double sum = 0.0;
+  double mx = -INF;
+  double mn = INF;
+  std::size_t mx_rank = 0;
+  std::size_t mn_rank = 0;
+  if (!interval)
+  {
+    for (std::size_t b = 0; b + 1 < num_bins; ++b)
+    {
+      sum += s[b];
+      const double v = sum + 0.0;
+      if (mx < v)
+      {
+        mx = v;
+        mx_rank = b;
+      }
+      if (v < mn)
+      {
+        mn = v;
+        mn_rank = b;
+      }
+    }
+    const double total = sum + s[num_bins - 1];
+    const double r_plus = 2.0 * mx - total;
+    const double r_minus = total - 2.0 * mn;
+    out->valid = true;
+    out->first = 0;
+    out->last = !(r_plus < r_minus) ? mx_rank : mn_rank;
+    out->inside = !(r_plus < r_minus) ? 1 : -1;
+    return std::max(r_plus, r_minus);
+  }
+  // Eq. 2: Kadane over the bins (ranges ending at a cut; see the sweeps above).
+  double imax = -INF;
+  double imin = INF;
+  double mx0 = 0.0;
+  double mn0 = 0.0;
+  std::size_t imax_first = 0;
+  std::size_t imax_last = 0;
+  std::size_t imin_first = 0;
+  std::size_t imin_last = 0;
+  for (std::size_t b = 0; b + 1 < num_bins; ++b)
+  {
+    sum += s[b];
+    const double v = sum + 0.0;
+    const double c_max = v - mn0;
+    if (imax < c_max)
+    {
+      imax = c_max;
+      imax_first = mn_rank;
+      imax_last = b;
+    }
+    const double c_min = v - mx0;
+    if (c_min < imin)
+    {
+      imin = c_min;
+      imin_first = mx_rank;
+      imin_last = b;
+    }
+    if (mx0 < v)
+    {
+      mx0 = v;
+      mx_rank = b + 1;
+    }
+    if (v < mn0)
+    {
+      mn0 = v;
+      mn_rank = b + 1;
+    }
+  }
+  const double total = sum + s[num_bins - 1];
+  const double r_plus = 2.0 * imax - total;
+  const double r_minus = total - 2.0 * imin;
+  out->valid = true;
+  out->first = !(r_plus < r_minus) ? imax_first : imin_first;
+  out->last = !(r_plus < r_minus) ? imax_last : imin_last;
+  out->inside = !(r_plus < r_minus) ? 1 : -1;
+  return std::max(r_plus, r_minus);
+}
+
+/**
+ * Histogram search of up to four features (codes of feature features[b] at codes + features[b] * n): bin sums,
+ * then r_out[f] and choice[f] per feature. hist is scratch for 4 * 256 doubles.
+ */
+void searchBinBlock(const FeatureBlock& block, const std::uint8_t* codes, const int* num_bins,
+                    const BoostingConfig& config, const double* wy, std::size_t n, double* hist, double* r_out,
+                    RankStump* choice)
+{
+  const std::uint8_t* c[4] = {nullptr, nullptr, nullptr, nullptr};
+  for (int b = 0; b < block.count; ++b)
+  {
+    c[b] = codes + static_cast<std::size_t>(block.features[b]) * n;
+    std::fill(hist + b * MAX_HISTOGRAM_BINS, hist + b * MAX_HISTOGRAM_BINS + num_bins[block.features[b]], 0.0);
+  }
+  switch (block.count)
+  {
+    case 4:
+      accumulateBins<4>(c, wy, n, hist);
+      break;
+    case 3:
+      accumulateBins<3>(c, wy, n, hist);
+      break;
+    case 2:
+      accumulateBins<2>(c, wy, n, hist);
+      break;
+    default:
+      accumulateBins<1>(c, wy, n, hist);
+      break;
+  }
+  for (int b = 0; b < block.count; ++b)
+  {
+    const std::size_t f = static_cast<std::size_t>(block.features[b]);
+    r_out[f] = scanBins(hist + b * MAX_HISTOGRAM_BINS, static_cast<std::size_t>(num_bins[f]), config.usesInterval(f),
+                        &choice[f]);
+  }
+}
+
 std::string formatDouble(const char* fmt, double v)
 {
   char buf[64];
@@ -572,8 +780,40 @@ BinaryBooster trainWithIndex(const SortedFeatures& sorted, const BinaryProblem& 
   {
     local[problem.rows[i]] = static_cast<std::int32_t>(i);
   }
-  std::vector<Index> order(num_features * n);
-  std::vector<std::uint8_t> cut(num_features * n);
+  // Derives the local sorted order o and cut flags c (n entries each) of feature f.
+  auto derive_subset = [&](std::size_t f, Index* o, std::uint8_t* c)
+  {
+    const std::uint8_t* distinct = sorted.distinct(f);
+    std::size_t j = 0;
+    std::uint8_t pending = 0;
+    for (std::size_t k = 0; k < num_rows; ++k)
+    {
+      const std::uint32_t g = sorted.compact() ? sorted.compactOrder(f)[k] : sorted.wideOrder(f)[k];
+      const std::int32_t l = local[g];
+      if (l >= 0)
+      {
+        if (j > 0)
+        {
+          c[j - 1] = pending;
+        }
+        o[j++] = static_cast<Index>(l);
+        pending = 0;
+      }
+      pending = static_cast<std::uint8_t>(pending | distinct[k]);
+    }
+    if (j > 0)
+    {
+      c[j - 1] = 0;
+    }
+  };
+  const bool histogram = config.histogram_bins > 0;
+  // Exact search: the presorted layout of all features (N F (sizeof(Index) + 1) bytes).
+  std::vector<Index> order(histogram ? 0 : num_features * n);
+  std::vector<std::uint8_t> cut(histogram ? 0 : num_features * n);
+  // Histogram search: uint8 codes (feature-major, N F bytes), bins per feature and the cut at every bin edge.
+  std::vector<std::uint8_t> codes(histogram ? num_features * n : 0);
+  std::vector<int> num_bins(histogram ? num_features : 0, 0);
+  std::vector<double> bin_edge(histogram ? num_features * (MAX_HISTOGRAM_BINS - 1) : 0, 0.0);
   // TIES_FEW features are swept without flags first; that sweep also counts the partial sums inside tied groups as
   // cuts, so its |r| is an upper bound, and the exact sweep runs only where the bound can still win (see step 4).
   constexpr std::uint8_t TIES_NONE = 0;
@@ -584,33 +824,24 @@ BinaryBooster trainWithIndex(const SortedFeatures& sorted, const BinaryProblem& 
   runWorkers(threads,
              [&](int worker)
              {
+               std::vector<Index> scratch_order(histogram ? n : 0);
+               std::vector<std::uint8_t> scratch_cut(histogram ? n : 0);
                for (std::size_t f = static_cast<std::size_t>(worker); f < num_features;
                     f += static_cast<std::size_t>(threads))
                {
-                 const std::uint8_t* distinct = sorted.distinct(f);
+                 if (histogram)
+                 {
+                   const Index* o = scratch_order.data();
+                   derive_subset(f, scratch_order.data(), scratch_cut.data());
+                   num_bins[f] = quantiseFeature(
+                       o, scratch_cut.data(), n, config.histogram_bins,
+                       [&](std::size_t k) { return data.value(problem.rows[o[k]], f); }, codes.data() + f * n,
+                       bin_edge.data() + f * (MAX_HISTOGRAM_BINS - 1));
+                   continue;
+                 }
                  Index* o = order.data() + f * n;
                  std::uint8_t* c = cut.data() + f * n;
-                 std::size_t j = 0;
-                 std::uint8_t pending = 0;
-                 for (std::size_t k = 0; k < num_rows; ++k)
-                 {
-                   const std::uint32_t g = sorted.compact() ? sorted.compactOrder(f)[k] : sorted.wideOrder(f)[k];
-                   const std::int32_t l = local[g];
-                   if (l >= 0)
-                   {
-                     if (j > 0)
-                     {
-                       c[j - 1] = pending;
-                     }
-                     o[j++] = static_cast<Index>(l);
-                     pending = 0;
-                   }
-                   pending = static_cast<std::uint8_t>(pending | distinct[k]);
-                 }
-                 if (j > 0)
-                 {
-                   c[j - 1] = 0;
-                 }
+                 derive_subset(f, o, c);
                  std::size_t ties = 0;
                  for (std::size_t q = 0; q + 1 < n; ++q)
                  {
@@ -620,10 +851,11 @@ BinaryBooster trainWithIndex(const SortedFeatures& sorted, const BinaryProblem& 
                }
              });
 
-  // Feature blocks: Eq. 1 features in fours, Eq. 2 features in pairs (they need more registers); features without
-  // ties in separate blocks (their sweep needs no cut flags).
+  // Feature blocks: Eq. 1 features in fours, Eq. 2 features in pairs (they need more registers). TIES_NONE and
+  // TIES_FEW features are swept without cut flags (exact, resp. an upper bound), TIES_MANY ones with the flags.
+  // Histogram search: any four features in a block (one pass over the weights feeds four histograms).
   std::vector<FeatureBlock> blocks;
-  for (int pass = 0; pass < 4; ++pass)
+  for (int pass = 0; pass < 4 && !histogram; ++pass)
   {
     const bool interval = (pass & 1) != 0;
     const bool no_ties = (pass & 2) != 0;
@@ -649,6 +881,17 @@ BinaryBooster trainWithIndex(const SortedFeatures& sorted, const BinaryProblem& 
       blocks.push_back(block);
     }
   }
+  for (std::size_t f = 0; f < num_features && histogram; f += 4)
+  {
+    FeatureBlock block;
+    block.count = static_cast<int>(std::min<std::size_t>(4, num_features - f));
+    for (int b = 0; b < block.count; ++b)
+    {
+      block.features[b] = static_cast<int>(f) + b;
+    }
+    blocks.push_back(block);
+  }
+  std::vector<RankStump> bin_choice(histogram ? num_features : 0);
 
   // Validation bookkeeping: running margins of the validation rows.
   const Dataset* vdata = problem.validation;
@@ -687,75 +930,125 @@ BinaryBooster trainWithIndex(const SortedFeatures& sorted, const BinaryProblem& 
       wy[i] = y[i] > 0 ? d[i] : -d[i];
     }
 
-    // Table 1 steps 2 and 3: train every weak classifier optimally under D_t and get its r_j (one sweep each).
-    runWorkers(threads,
-               [&](int worker)
-               {
-                 for (std::size_t b = static_cast<std::size_t>(worker); b < blocks.size();
-                      b += static_cast<std::size_t>(threads))
+    // Table 1 steps 2-4 give the chosen feature bf, its weak classifier and h_t(x_i) on the training rows.
+    std::size_t bf = 0;
+    WeakClassifier stump;
+    if (histogram)
+    {
+      // Table 1 steps 2 and 3 with the histogram search: every weak classifier with thresholds on bin edges,
+      // optimal among those (one pass over the codes per feature, then O(bins)).
+      runWorkers(threads,
+                 [&](int worker)
                  {
-                   sweepBlock(blocks[b], order.data(), cut.data(), wy.data(), n, r_feature.data());
-                 }
-               });
-
-    // Table 1 step 4: the classifier with the largest |r_j| (polarity already folded in; ties: lowest feature).
-    int best = -1;
-    double best_r = -INF;
-    for (std::size_t f = 0; f < num_features; ++f)
-    {
-      if (tie_class[f] != TIES_FEW && best_r < r_feature[f])
-      {
-        best_r = r_feature[f];
-        best = static_cast<int>(f);
-      }
-    }
-    // Upper bounds of TIES_FEW features: make exact, best bound first, while one could still win (or tie with a
-    // lower index). The result is the argmax of the exact |r_j| over all features.
-    std::fill(verified.begin(), verified.end(), 0);
-    for (;;)
-    {
-      int candidate = -1;
-      double candidate_bound = -INF;
+                   std::vector<double> hist(4 * MAX_HISTOGRAM_BINS, 0.0);
+                   for (std::size_t b = static_cast<std::size_t>(worker); b < blocks.size();
+                        b += static_cast<std::size_t>(threads))
+                   {
+                     searchBinBlock(blocks[b], codes.data(), num_bins.data(), config, wy.data(), n, hist.data(),
+                                    r_feature.data(), bin_choice.data());
+                   }
+                 });
+      // Table 1 step 4: the largest |r_j| (ties: lowest feature), reduced in feature order.
+      int best = -1;
+      double best_r = -INF;
       for (std::size_t f = 0; f < num_features; ++f)
       {
-        if (tie_class[f] == TIES_FEW && verified[f] == 0 && candidate_bound < r_feature[f])
+        if (best_r < r_feature[f])
         {
-          candidate_bound = r_feature[f];
-          candidate = static_cast<int>(f);
+          best_r = r_feature[f];
+          best = static_cast<int>(f);
         }
       }
-      if (candidate < 0 || candidate_bound < best_r || (candidate_bound == best_r && candidate > best))
+      if (best < 0)
       {
+        record.stop_reason = "no feature has two distinct values";
         break;
       }
-      const std::size_t cf = static_cast<std::size_t>(candidate);
-      verified[cf] = 1;
-      FeatureBlock exact;
-      exact.interval = config.usesInterval(cf);
-      exact.count = 1;
-      exact.features[0] = candidate;
-      sweepBlock(exact, order.data(), cut.data(), wy.data(), n, r_feature.data());
-      if (best_r < r_feature[cf] || (best_r == r_feature[cf] && candidate < best))
+      bf = static_cast<std::size_t>(best);
+      const RankStump& bs = bin_choice[bf];
+      const double* edge = bin_edge.data() + bf * (MAX_HISTOGRAM_BINS - 1);
+      stump = rangeToWeak(bs, static_cast<std::size_t>(num_bins[bf]), best, [&](std::size_t b) { return edge[b]; });
+      // h_t on the training rows from the codes (identical to Eq. 1/2: bin edges lie strictly between values).
+      const std::uint8_t* code = codes.data() + bf * n;
+      const std::size_t first = bs.first;
+      const std::size_t last = bs.last;
+      for (std::size_t i = 0; i < n; ++i)
       {
-        best_r = r_feature[cf];
-        best = candidate;
+        h[i] = static_cast<std::int8_t>(code[i] >= first && code[i] <= last ? bs.inside : -bs.inside);
       }
     }
-    if (best < 0)
+    else
     {
-      record.stop_reason = "no feature has two distinct values";
-      break;
-    }
-    const std::size_t bf = static_cast<std::size_t>(best);
-    const Index* bo = order.data() + bf * n;
-    const RankStump rs = locateStump(bo, cut.data() + bf * n, wy.data(), n, config.usesInterval(bf));
-    WeakClassifier stump =
-        rankStumpToWeak(rs, n, best, [&](std::size_t k) { return data.value(problem.rows[bo[k]], bf); });
-    // h_t on the training rows, from the ranks (identical to evaluating Eq. 1/2: cuts lie strictly between values).
-    std::fill(h.begin(), h.end(), static_cast<std::int8_t>(-rs.inside));
-    for (std::size_t k = rs.first; k <= rs.last; ++k)
-    {
-      h[bo[k]] = static_cast<std::int8_t>(rs.inside);
+      // Table 1 steps 2 and 3: train every weak classifier optimally under D_t and get its r_j (one sweep each).
+      runWorkers(threads,
+                 [&](int worker)
+                 {
+                   for (std::size_t b = static_cast<std::size_t>(worker); b < blocks.size();
+                        b += static_cast<std::size_t>(threads))
+                   {
+                     sweepBlock(blocks[b], order.data(), cut.data(), wy.data(), n, r_feature.data());
+                   }
+                 });
+
+      // Table 1 step 4: the classifier with the largest |r_j| (polarity already folded in; ties: lowest feature).
+      int best = -1;
+      double best_r = -INF;
+      for (std::size_t f = 0; f < num_features; ++f)
+      {
+        if (tie_class[f] != TIES_FEW && best_r < r_feature[f])
+        {
+          best_r = r_feature[f];
+          best = static_cast<int>(f);
+        }
+      }
+      // Upper bounds of TIES_FEW features: make exact, best bound first, while one could still win (or tie with a
+      // lower index). The result is the argmax of the exact |r_j| over all features.
+      std::fill(verified.begin(), verified.end(), 0);
+      for (;;)
+      {
+        int candidate = -1;
+        double candidate_bound = -INF;
+        for (std::size_t f = 0; f < num_features; ++f)
+        {
+          if (tie_class[f] == TIES_FEW && verified[f] == 0 && candidate_bound < r_feature[f])
+          {
+            candidate_bound = r_feature[f];
+            candidate = static_cast<int>(f);
+          }
+        }
+        if (candidate < 0 || candidate_bound < best_r || (candidate_bound == best_r && candidate > best))
+        {
+          break;
+        }
+        const std::size_t cf = static_cast<std::size_t>(candidate);
+        verified[cf] = 1;
+        FeatureBlock exact;
+        exact.interval = config.usesInterval(cf);
+        exact.count = 1;
+        exact.features[0] = candidate;
+        sweepBlock(exact, order.data(), cut.data(), wy.data(), n, r_feature.data());
+        if (best_r < r_feature[cf] || (best_r == r_feature[cf] && candidate < best))
+        {
+          best_r = r_feature[cf];
+          best = candidate;
+        }
+      }
+      if (best < 0)
+      {
+        record.stop_reason = "no feature has two distinct values";
+        break;
+      }
+      bf = static_cast<std::size_t>(best);
+      const Index* bo = order.data() + bf * n;
+      const RankStump rs = locateStump(bo, cut.data() + bf * n, wy.data(), n, config.usesInterval(bf));
+      stump =
+          rankStumpToWeak(rs, n, best, [&](std::size_t k) { return data.value(problem.rows[bo[k]], bf); });
+      // h_t on the training rows, from the ranks (identical to evaluating Eq. 1/2: cuts lie strictly between values).
+      std::fill(h.begin(), h.end(), static_cast<std::int8_t>(-rs.inside));
+      for (std::size_t k = rs.first; k <= rs.last; ++k)
+      {
+        h[bo[k]] = static_cast<std::int8_t>(rs.inside);
+      }
     }
     // Table 1 step 3 for the chosen one, exactly: r_t = sum_i D_t(i) y_i h_t(x_i).
     double r = 0.0;

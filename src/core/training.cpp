@@ -151,6 +151,33 @@ void applyDropout(double p, NoReturnEncoding encoding, std::mt19937_64* rng, Las
   }
 }
 
+std::size_t maskFeatures(const std::vector<std::string>& prefixes, Dataset* data)
+{
+  const std::size_t nf = data->feature_names.size();
+  std::vector<std::size_t> masked;
+  for (std::size_t f = 0; f < nf; ++f)
+  {
+    const std::string& name = data->feature_names[f];
+    for (const auto& p : prefixes)
+    {
+      if (!p.empty() && name.compare(0, p.size(), p) == 0)
+      {
+        masked.push_back(f);
+        break;
+      }
+    }
+  }
+  const std::size_t rows = data->size();
+  for (std::size_t i = 0; i < rows; ++i)
+  {
+    for (std::size_t f : masked)
+    {
+      data->values[i * nf + f] = 0.0f;
+    }
+  }
+  return masked.size();
+}
+
 bool classesOfMaps(const std::vector<std::string>& map_paths, const ClassMap& class_map,
                    std::vector<std::string>* classes, std::string* error)
 {

@@ -5,6 +5,8 @@
  * The built-in defaults (WorldConfig::WorldConfig()) are the `defaults:` section of config/world_styles.yaml;
  * test_world_generator checks that the two agree.
  */
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -14,9 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
-#include "semantic_places/core/labelled_map.h"
+#include "semantic_places/core/class_map.h"
 #include "semantic_places/core/world_generator.h"
 
 namespace semantic_places
@@ -73,8 +73,8 @@ std::string num(double v)
 const std::map<int, std::string>& placeClasses()
 {
   static const std::map<int, std::string> classes = {
-      {CLASS_CORRIDOR, "corridor"}, {CLASS_DOORWAY, "doorway"}, {CLASS_ROOM, "room"},    {CLASS_OFFICE, "office"},
-      {CLASS_KITCHEN, "kitchen"},   {CLASS_TOILET, "toilet"},   {CLASS_LAB, "lab"},      {CLASS_MEETING, "meeting"},
+      {CLASS_CORRIDOR, "corridor"}, {CLASS_DOORWAY, "doorway"}, {CLASS_ROOM, "room"}, {CLASS_OFFICE, "office"},
+      {CLASS_KITCHEN, "kitchen"},   {CLASS_TOILET, "toilet"},   {CLASS_LAB, "lab"},   {CLASS_MEETING, "meeting"},
       {CLASS_PRINTER, "printer"},   {CLASS_STAIRS, "stairs"}};
   return classes;
 }
@@ -186,11 +186,11 @@ WorldConfig::WorldConfig()
                                 {makeRule("monitor", P::SURFACE, 0.7, 4, 0.25, 0.55, 0.2, {"bench", "desk"}),
                                  makeRule("oscilloscope", P::SURFACE, 0.4, 2, 0.15, 0.4, 0.3, {"bench"}),
                                  makeRule("fire_extinguisher", P::WALL, 0.3, 1, 0.5, 0.2, 0.2)}));
-  room_types.push_back(makeType("meeting", 1.0, 1, 3, {14.0, 60.0}, {{"cabinet", 1.0}}, 1.0,
-                                {makeRule("whiteboard", P::WALL, 0.9, 1, 1.4, 1.8, 0.05),
-                                 makeRule("screen", P::WALL, 0.4, 1, 1.8, 2.0, 0.05),
-                                 makeRule("projector", P::CEILING, 0.7, 1, 2.6, 0.35, 0.3),
-                                 makeRule("laptop", P::SURFACE, 0.5, 3, 0.02, 0.35, 0.25, {"table"})}));
+  room_types.push_back(makeType(
+      "meeting", 1.0, 1, 3, {14.0, 60.0}, {{"cabinet", 1.0}}, 1.0,
+      {makeRule("whiteboard", P::WALL, 0.9, 1, 1.4, 1.8, 0.05), makeRule("screen", P::WALL, 0.4, 1, 1.8, 2.0, 0.05),
+       makeRule("projector", P::CEILING, 0.7, 1, 2.6, 0.35, 0.3),
+       makeRule("laptop", P::SURFACE, 0.5, 3, 0.02, 0.35, 0.25, {"table"})}));
   room_types.push_back(makeType("printer", 0.6, 0, 2, {4.0, 15.0}, {{"cabinet", 1.0}, {"shelf", 1.0}}, 0.0,
                                 {makeRule("printer", P::FLOOR_WALL, 1.0, 2, 0.5, 0.9, 0.7)}));
   room_types.push_back(makeType("stairs", 0.3, 0, 2, {8.0, 30.0}, {}, 0.0, {}));
@@ -205,8 +205,8 @@ bool checkRange(const WorldRange& r, const std::string& name, double lowest, dou
 {
   if (!(std::isfinite(r.min) && std::isfinite(r.max) && r.min >= lowest && r.min <= r.max && r.max <= highest))
   {
-    *error = name + ": expected " + num(lowest) + " <= min <= max <= " + num(highest) + " (got [" + num(r.min) +
-             ", " + num(r.max) + "])";
+    *error = name + ": expected " + num(lowest) + " <= min <= max <= " + num(highest) + " (got [" + num(r.min) + ", " +
+             num(r.max) + "])";
     return false;
   }
   return true;
@@ -345,9 +345,10 @@ bool validateWorldConfig(const WorldConfig& c, std::string* error)
       const double need = 2.0 * c.room_depth.max + 2.0 * c.corridor_width.max + c.room_depth.min;
       if (c.width < need || c.height < need)
       {
-        *err = "layout loop: width and height must be >= 2 * room_depth.max + 2 * corridor_width.max + "
-               "room_depth.min (" +
-               num(need) + " m)";
+        *err =
+            "layout loop: width and height must be >= 2 * room_depth.max + 2 * corridor_width.max + "
+            "room_depth.min (" +
+            num(need) + " m)";
         return false;
       }
       break;
@@ -537,10 +538,10 @@ void readRule(const YAML::Node& n, const std::string& path, ObjectRule* rule)
     {
       const std::string name = readString(kv.second, p);
       const std::map<std::string, ObjectPlacement> placements = {{"surface", ObjectPlacement::SURFACE},
-                                                                  {"wall", ObjectPlacement::WALL},
-                                                                  {"floor_wall", ObjectPlacement::FLOOR_WALL},
-                                                                  {"floor", ObjectPlacement::FLOOR},
-                                                                  {"ceiling", ObjectPlacement::CEILING}};
+                                                                 {"wall", ObjectPlacement::WALL},
+                                                                 {"floor_wall", ObjectPlacement::FLOOR_WALL},
+                                                                 {"floor", ObjectPlacement::FLOOR},
+                                                                 {"ceiling", ObjectPlacement::CEILING}};
       const auto it = placements.find(name);
       if (it == placements.end())
       {
@@ -794,7 +795,7 @@ bool parseImpl(const std::string& text, const std::string& source, const std::st
     std::string why;
     if (!validateWorldConfig(c, &why))
     {
-      throw ConfigError(path + why);
+      throw ConfigError((name.empty() ? std::string("defaults: ") : path) + why);
     }
     *config = c;
   }
@@ -827,8 +828,7 @@ bool readText(const std::string& path, std::string* text, std::string* err)
 
 }  // namespace
 
-bool parseWorldConfig(const std::string& yaml_text, const std::string& style, WorldConfig* config,
-                      std::string* error)
+bool parseWorldConfig(const std::string& yaml_text, const std::string& style, WorldConfig* config, std::string* error)
 {
   return parseImpl(yaml_text, "<yaml>", style, config, error);
 }

@@ -12,6 +12,8 @@
  * within outer_wall_thickness of the outside are facade. A room's free floor is then exactly its interior
  * rectangle (a room side that touches the facade anywhere is set back by the facade thickness along its length).
  */
+#include "semantic_places/core/world_generator.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -21,8 +23,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include "semantic_places/core/world_generator.h"
 
 namespace semantic_places
 {
@@ -76,6 +76,15 @@ public:
   bool chance(double p)
   {
     return uniform() < p;
+  }
+  /// Fisher-Yates shuffle.
+  template <class T>
+  void shuffle(std::vector<T>* v)
+  {
+    for (int i = static_cast<int>(v->size()) - 1; i > 0; --i)
+    {
+      std::swap((*v)[static_cast<std::size_t>(i)], (*v)[static_cast<std::size_t>(integer(0, i))]);
+    }
   }
   /// Index drawn with probability proportional to weights[i]; -1 when all weights are 0.
   int pick(const std::vector<double>& weights)
@@ -207,10 +216,11 @@ struct FurnitureKind
   double chairs_per_metre;
 };
 
-const FurnitureKind FURNITURE_KINDS[] = {
-    {"bench", {1.6, 2.8}, {0.75, 0.9}, {0.9, 0.9}, 0.9},   {"cabinet", {0.8, 1.2}, {0.4, 0.5}, {1.0, 2.0}, 0.0},
-    {"counter", {1.5, 3.0}, {0.6, 0.65}, {0.9, 0.9}, 0.0}, {"desk", {1.2, 1.6}, {0.7, 0.8}, {0.75, 0.75}, 0.7},
-    {"shelf", {0.8, 1.6}, {0.3, 0.4}, {1.8, 2.2}, 0.0}};
+const FurnitureKind FURNITURE_KINDS[] = {{"bench", {1.6, 2.8}, {0.75, 0.9}, {0.9, 0.9}, 0.9},
+                                         {"cabinet", {0.8, 1.2}, {0.4, 0.5}, {1.0, 2.0}, 0.0},
+                                         {"counter", {1.5, 3.0}, {0.6, 0.65}, {0.9, 0.9}, 0.0},
+                                         {"desk", {1.2, 1.6}, {0.7, 0.8}, {0.75, 0.75}, 0.7},
+                                         {"shelf", {0.8, 1.6}, {0.3, 0.4}, {1.8, 2.2}, 0.0}};
 
 const FurnitureKind* furnitureKind(const std::string& name)
 {
@@ -282,7 +292,7 @@ private:
   const WorldConfig& c_;
   Rng& rng_;
   double res_;
-  int width_ = 0;   ///< building extent in cells
+  int width_ = 0;  ///< building extent in cells
   int height_ = 0;
   int wall_ = 0;    ///< interior wall thickness t in cells
   int wall_a_ = 0;  ///< cells of an interior wall on the low side of its line (ceil(t/2))
@@ -336,6 +346,11 @@ private:
   WorldRect toMetres(const IRect& r) const
   {
     return WorldRect{r.x0 * res_, r.y0 * res_, r.x1 * res_, r.y1 * res_};
+  }
+  template <class T>
+  void shuffle(std::vector<T>* v)
+  {
+    rng_.shuffle(v);
   }
   int drawEnd()
   {
@@ -561,7 +576,7 @@ std::vector<int> Builder::splitLength(int length)
   {
     const int rem = length - pos;
     int w = rng_.chance(c_.large_room_probability) ? cells(rng_.uniform(c_.large_room_width))
-                                                    : cells(rng_.uniform(c_.room_width));
+                                                   : cells(rng_.uniform(c_.room_width));
     if (rem < w + wmin)
     {
       // Too little would be left for another room: take the rest, or halve it when that is too wide.
@@ -792,9 +807,8 @@ void Builder::assignRoomTypes()
     area[r] = std::max(0, in.w()) * std::max(0, in.h()) * res_ * res_;
   }
   std::vector<int> count(c_.room_types.size(), 0);
-  auto fits = [&](std::size_t t, int r) {
-    return area[r] >= c_.room_types[t].area.min && area[r] <= c_.room_types[t].area.max;
-  };
+  auto fits = [&](std::size_t t, int r)
+  { return area[r] >= c_.room_types[t].area.min && area[r] <= c_.room_types[t].area.max; };
   // Minimum counts first, on random fitting rooms.
   for (std::size_t t = 0; t < c_.room_types.size(); ++t)
   {
@@ -928,7 +942,8 @@ bool Builder::placeDoor(const Segment& seg, int room_a, int room_b)
     bool clash = false;
     for (const auto& d : doors_)
     {
-      clash = clash || (d.seg.vertical == seg.vertical && d.seg.line == seg.line && d0 - gap < d.d1 && d.d0 < d0 + wc + gap);
+      clash = clash ||
+              (d.seg.vertical == seg.vertical && d.seg.line == seg.line && d0 - gap < d.d1 && d.d0 < d0 + wc + gap);
     }
     if (clash)
     {
@@ -956,7 +971,8 @@ bool Builder::placeDoor(const Segment& seg, int room_a, int room_b)
       const int nl = tiles_[seg.lo].region;
       const int nh = tiles_[seg.hi].region;
       auto hit = [&](int region, const IRect& zone) {
-        return region != REGION_CORRIDOR && ((rl == region && dlo.overlaps(zone)) || (rh == region && dhi.overlaps(zone)));
+        return region != REGION_CORRIDOR &&
+               ((rl == region && dlo.overlaps(zone)) || (rh == region && dhi.overlaps(zone)));
       };
       clash = clash || hit(nl, lo_zone) || hit(nh, hi_zone);
     }
@@ -993,8 +1009,11 @@ bool Builder::connectRooms(std::string* error)
     {
       continue;
     }
-    const Segment& s = options[rng_.integer(0, static_cast<int>(options.size()) - 1)];
-    connected[r] = placeDoor(s, REGION_CORRIDOR, r);
+    shuffle(&options);
+    for (const auto& s : options)
+    {
+      connected[r] = connected[r] || placeDoor(s, REGION_CORRIDOR, r);
+    }
     if (connected[r] && rng_.chance(c_.second_door_probability))
     {
       // A second door only on a wall long enough for two doors well apart.
@@ -1029,11 +1048,14 @@ bool Builder::connectRooms(std::string* error)
       {
         continue;
       }
-      const auto& o = options[rng_.integer(0, static_cast<int>(options.size()) - 1)];
-      if (placeDoor(o.first, o.second, r))
+      shuffle(&options);
+      for (const auto& o : options)
       {
-        connected[r] = true;
-        changed = true;
+        if (!connected[r] && placeDoor(o.first, o.second, r))
+        {
+          connected[r] = true;
+          changed = true;
+        }
       }
     }
   }
@@ -1107,18 +1129,21 @@ void Builder::rasterDoors()
     const int vs = d.b_is_hi ? 1 : -1;  // normal sign from room_a into room_b
     w.yaw = v ? (vs > 0 ? 0.0 : PI) : (vs > 0 ? PI / 2.0 : -PI / 2.0);
     const double u = rng_.uniform();
-    w.state = u < c_.door_open_probability
-                  ? DoorState::OPEN
-                  : (u < c_.door_open_probability + c_.door_half_open_probability ? DoorState::HALF_OPEN
-                                                                                   : DoorState::CLOSED);
+    w.state =
+        u < c_.door_open_probability
+            ? DoorState::OPEN
+            : (u < c_.door_open_probability + c_.door_half_open_probability ? DoorState::HALF_OPEN : DoorState::CLOSED);
     w.hinge_side = rng_.chance(0.5) ? 1 : -1;
-    w.opening_angle = w.state == DoorState::OPEN ? PI / 2.0
-                                                 : (w.state == DoorState::HALF_OPEN ? rng_.uniform(c_.half_open_angle) : 0.0);
+    w.opening_angle = w.state == DoorState::OPEN
+                          ? PI / 2.0
+                          : (w.state == DoorState::HALF_OPEN ? rng_.uniform(c_.half_open_angle) : 0.0);
     if (w.state == DoorState::CLOSED)
     {
-      // A leaf one cell thick across the opening, in the middle of the wall.
-      const int mid = (na + nb - 1) / 2;
-      const IRect leaf = make(v, d.d0, d.d1, mid, mid + 1);
+      // A leaf one cell thick across the opening, on the wall line: the first cell row past the line (the last
+      // before it when the high side has no wall cells), so the gap cells on either side of the leaf stay
+      // connected to their own region.
+      const int row = nb > d.seg.line ? d.seg.line : d.seg.line - 1;
+      const IRect leaf = make(v, d.d0, d.d1, row, row + 1);
       for (int y = leaf.y0; y < leaf.y1; ++y)
       {
         for (int x = leaf.x0; x < leaf.x1; ++x)
@@ -1488,7 +1513,7 @@ void Builder::addObject(const std::string& type, double x, double y, double z, d
 void Builder::placeTable(int room)
 {
   const IRect in = roomTile(room).in;
-  const int m = cells(1.1);
+  const int m = cells(0.9);
   const int aw = in.w() - 2 * m;
   const int ah = in.h() - 2 * m;
   if (aw < cells(1.0) || ah < cells(0.8))
@@ -1496,7 +1521,8 @@ void Builder::placeTable(int room)
     return;
   }
   const bool long_x = aw >= ah;
-  // A few sizes and positions: the zone around the table must stay clear of the door swing zones.
+  // A few sizes and positions: the table and 0.3 m around it must stay clear of the door zones; the 0.6 m zone
+  // around it (chairs) is then kept clear of wall furniture.
   IRect top;
   IRect zone;
   int len = 0;
@@ -1513,7 +1539,7 @@ void Builder::placeTable(int room)
     const int y0 = in.y0 + (in.h() - th) / 2 + rng_.integer(-jy, jy);
     top = IRect{x0, y0, x0 + tw, y0 + th};
     zone = top.expanded(cells(0.6));
-    found = in.containsRect(zone) && !hitsKeepout(zone, room);
+    found = in.containsRect(zone) && !hitsKeepout(top.expanded(cells(0.3)), room);
   }
   if (!found)
   {
@@ -1579,8 +1605,7 @@ void Builder::placeChairs(const IRect& piece, Side side, double chairs_per_metre
     }
     const double r = rng_.uniform(0.18, 0.25) / res_;
     const double gap = rng_.uniform(0.05, 0.3) / res_;
-    const double along =
-        (horizontal ? piece.x0 : piece.y0) + (i + 0.5) * len / n + rng_.uniform(-0.15, 0.15) / res_;
+    const double along = (horizontal ? piece.x0 : piece.y0) + (i + 0.5) * len / n + rng_.uniform(-0.15, 0.15) / res_;
     double cx = along;
     double cy = along;
     switch (side)
@@ -1724,9 +1749,8 @@ void Builder::placeObjectRule(const ObjectRule& rule, int region)
         {
           const auto& piece = furniture_[f];
           // Without an `on` list any table or wall piece will do (not chairs or floor-standing objects).
-          const bool allowed = rule.on.empty()
-                                   ? piece.kind == "table" || furnitureKind(piece.kind) != nullptr
-                                   : std::find(rule.on.begin(), rule.on.end(), piece.kind) != rule.on.end();
+          const bool allowed = rule.on.empty() ? piece.kind == "table" || furnitureKind(piece.kind) != nullptr
+                                               : std::find(rule.on.begin(), rule.on.end(), piece.kind) != rule.on.end();
           if (piece.room_id == region && region != REGION_CORRIDOR && allowed)
           {
             candidates.push_back(f);
@@ -1797,7 +1821,8 @@ void Builder::furnish()
 {
   const int n = roomCount();
   wall_objects_.assign(static_cast<std::size_t>(n) + 1, {});
-  auto rules = [&](const std::vector<ObjectRule>& list, bool floor_wall, int region) {
+  auto rules = [&](const std::vector<ObjectRule>& list, bool floor_wall, int region)
+  {
     for (const auto& rule : list)
     {
       const bool fw = rule.placement == ObjectPlacement::FLOOR_WALL;
@@ -1832,7 +1857,8 @@ void Builder::fillWorld(World* world) const
   const int m = cells(c_.margin);
   const int cols = width_ + 2 * m;
   const int rows = height_ + 2 * m;
-  world->occupancy = cv::Mat(rows, cols, CV_8UC1, cv::Scalar(c_.outside_unknown ? OCCUPANCY_UNKNOWN : OCCUPANCY_OCCUPIED));
+  world->occupancy =
+      cv::Mat(rows, cols, CV_8UC1, cv::Scalar(c_.outside_unknown ? OCCUPANCY_UNKNOWN : OCCUPANCY_OCCUPIED));
   world->labels = cv::Mat::zeros(rows, cols, CV_8UC1);
   world->resolution = res_;
   world->origin_x = -m * res_;

@@ -10,12 +10,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "semantic_places/core/atomic_file.h"
 #include "semantic_places/core/labelled_map.h"
@@ -178,9 +177,9 @@ cv::Scalar doorColour(DoorState s)
   return {0, 0, 0};
 }
 
-const cv::Scalar OBJECT_PALETTE[] = {{200, 0, 0},   {0, 120, 200}, {0, 150, 0},   {160, 0, 160}, {0, 90, 160},
-                                     {130, 130, 0}, {60, 60, 200}, {200, 80, 80}, {0, 0, 130},   {100, 0, 60},
-                                     {0, 100, 60},  {150, 60, 0}};
+const cv::Scalar OBJECT_PALETTE[] = {{200, 0, 0},  {0, 120, 200}, {0, 150, 0},   {160, 0, 160},
+                                     {0, 90, 160}, {130, 130, 0}, {60, 60, 200}, {200, 80, 80},
+                                     {0, 0, 130},  {100, 0, 60},  {0, 100, 60},  {150, 60, 0}};
 
 }  // namespace
 
@@ -217,7 +216,8 @@ cv::Mat renderWorldPreview(const World& world)
     }
   }
   // World point -> pixel centre.
-  auto px = [&](double x, double y) {
+  auto px = [&](double x, double y)
+  {
     const double gx = (x - world.origin_x) / world.resolution;
     const double gy = world.occupancy.rows - (y - world.origin_y) / world.resolution;
     return cv::Point(static_cast<int>(std::lround(gx * scale)), static_cast<int>(std::lround(gy * scale)));
@@ -273,9 +273,8 @@ cv::Mat renderWorldPreview(const World& world)
   // Legend.
   const int x0 = map_w + 10;
   int y = 18;
-  auto text = [&](const std::string& s, int x, int yy) {
-    cv::putText(img, s, cv::Point(x, yy), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_8);
-  };
+  auto text = [&](const std::string& s, int x, int yy)
+  { cv::putText(img, s, cv::Point(x, yy), cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_8); };
   text(std::string("style ") + world.style + ", seed " + std::to_string(world.seed), x0, y);
   y += 22;
   for (const auto& c : world.classes)
@@ -354,7 +353,8 @@ bool writeWorld(const World& world, const std::string& dir, std::string* error)
     return false;
   }
   const fs::path staging(pattern);
-  auto fail = [&](const std::string& why) {
+  auto fail = [&](const std::string& why)
+  {
     *err = why;
     fs::remove_all(staging, ec);
     return false;
@@ -383,8 +383,8 @@ bool writeWorld(const World& world, const std::string& dir, std::string* error)
   }
   // Move everything into place, map.yaml last (it is what readers open first). A target that is a folder would
   // make its rename fail half-way, so that is checked before anything is moved.
-  const char* names[] = {"map.png", "labels.png", "objects.yaml", "doors.yaml", "rooms.yaml", "preview.png",
-                         "map.yaml"};
+  const char* names[] = {"map.png",    "labels.png",  "objects.yaml", "doors.yaml",
+                         "rooms.yaml", "preview.png", "map.yaml"};
   for (const char* name : names)
   {
     if (fs::is_directory(fs::path(dir) / name, ec))

@@ -6,6 +6,7 @@
  *        Nothing is written unless everything succeeds.
  */
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -57,8 +58,10 @@ int main(int argc, char** argv)
                         "objects.yaml, doors.yaml, rooms.yaml and preview.png, all or nothing.");
   args.option("seed", "N", "random seed, an unsigned 64-bit integer (required)");
   args.option("out", "DIR", "output folder, created if needed; earlier files are replaced only on success (required)");
+  const std::string package_styles = tools::packageConfigFile("world_styles.yaml");
   args.option("config", "FILE",
-              "style file (config/world_styles.yaml of the package); without it the built-in defaults are used");
+              "style file; with only --style, the package's config/world_styles.yaml; with neither, the built-in "
+              "defaults");
   args.option("style", "NAME", "style of the --config file (default: the file's default_style)");
   args.flag("list-styles", "print the style names of --config and exit");
   int exit_code = tools::EXIT_OK;
@@ -71,15 +74,17 @@ int main(int argc, char** argv)
     std::cerr << "generate_world: error: " << message << "\n";
     return tools::EXIT_BAD_INPUT;
   };
+  // --style and --list-styles without --config refer to the package's own style file.
+  const std::string config_file = args.has("config") ? args.get("config") : package_styles;
   if (args.has("list-styles"))
   {
-    if (!args.has("config"))
+    if (config_file.empty())
     {
-      return bad("--list-styles needs --config");
+      return bad("--list-styles needs --config (the package's world_styles.yaml was not found)");
     }
     std::vector<std::string> names;
     std::string error;
-    if (!sp::listWorldStyles(args.get("config"), &names, &error))
+    if (!sp::listWorldStyles(config_file, &names, &error))
     {
       return bad(error);
     }
@@ -105,17 +110,17 @@ int main(int argc, char** argv)
     return bad("--out must not be empty");
   }
   sp::WorldConfig config;
-  if (args.has("config"))
+  if (args.has("config") || args.has("style"))
   {
+    if (config_file.empty())
+    {
+      return bad("--style needs --config (the package's world_styles.yaml was not found)");
+    }
     std::string error;
-    if (!sp::loadWorldConfig(args.get("config"), args.get("style"), &config, &error))
+    if (!sp::loadWorldConfig(config_file, args.get("style"), &config, &error))
     {
       return bad(error);
     }
-  }
-  else if (args.has("style"))
-  {
-    return bad("--style needs --config (the style file, e.g. the package's config/world_styles.yaml)");
   }
 
   std::cout << "generate_world: style " << config.style << " (layout " << sp::worldLayoutName(config.layout) << ", "

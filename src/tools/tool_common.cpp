@@ -1,5 +1,7 @@
 #include "tool_common.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdlib>
 #include <iomanip>
@@ -183,6 +185,19 @@ void ArgParser::printUsage(std::ostream& os) const
     os << "\n";
   }
   os << "\nexit codes: 0 success, 2 bad arguments or bad input, 1 other failure\n";
+}
+
+std::string packageConfigFile(const std::string& name)
+{
+  for (const char* dir : {SEMANTIC_PLACES_SOURCE_CONFIG_DIR, SEMANTIC_PLACES_INSTALL_CONFIG_DIR})
+  {
+    const std::string path = std::string(dir) + "/" + name;
+    if (access(path.c_str(), R_OK) == 0)
+    {
+      return path;
+    }
+  }
+  return std::string();
 }
 
 std::vector<std::string> splitList(const std::string& text, char sep)

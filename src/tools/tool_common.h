@@ -56,6 +56,12 @@ private:
   std::map<std::string, std::vector<std::string>> values_;
 };
 
+/**
+ * The path of a file in the package's config/ folder: the source tree's in a devel space, the installed share folder
+ * otherwise (both fixed at build time). Empty when neither exists.
+ */
+std::string packageConfigFile(const std::string& name);
+
 /// Splits "a,b,c" into its non-empty, trimmed parts.
 std::vector<std::string> splitList(const std::string& text, char sep = ',');
 

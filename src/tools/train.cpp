@@ -65,6 +65,8 @@ int main(int argc, char** argv)
   args.option("clutter-classes", "a,b", "classes (after --class-map) that get clutter", "room");
   args.option("clutter-realisations", "K", "independent clutter draws per map (the samples are split among them)", "1");
   args.option("dropout", "P", "augmentation: probability that a simulated beam reports no return (0 = off)", "0");
+  args.option("exclude-features", "P1,P2",
+              "feature name prefixes to leave out of training, e.g. 'B8_,S_' (the model still computes them)", "");
   args.option("rounds", "T", "maximum boosting rounds per binary classifier", "500");
   args.flag("fixed-rounds", "keep all rounds instead of T at the minimum of the validation error");
   args.option("order", "ORDER", "decision-list order: 'heuristic', 'exhaustive' or the class names 'a,b,c'",
@@ -244,6 +246,16 @@ int main(int argc, char** argv)
   std::cout << "); skipped: " << skipped.unlabelled << " unlabelled, " << skipped.unknown_class << " other classes, "
             << skipped.invalid_scan << " invalid" << std::endl;
 
+  if (!args.get("exclude-features").empty())
+  {
+    const std::size_t n_masked = maskFeatures(tools::splitList(args.get("exclude-features")), &data);
+    std::cout << "train: " << n_masked << " features left out of training (" << args.get("exclude-features") << ")\n";
+    if (n_masked == 0)
+    {
+      return bad("--exclude-features matches no feature name");
+    }
+  }
+
   DecisionListConfig config;
   config.boosting.max_rounds = static_cast<int>(rounds);
   config.boosting.select_rounds_by_validation = !args.has("fixed-rounds");
@@ -306,6 +318,7 @@ int main(int argc, char** argv)
       {"clutter_classes", args.get("clutter-classes")},
       {"clutter_realisations", std::to_string(realisations)},
       {"dropout", args.get("dropout")},
+      {"exclude_features", args.get("exclude-features")},
       {"validation_accuracy", va.str()},
   };
   if (!savePlaceModel(args.get("out"), model, &err))

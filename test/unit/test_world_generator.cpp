@@ -5,12 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <opencv2/core.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/world_generator.h"
@@ -364,7 +363,8 @@ TEST(WorldGenerator, ObjectsAndFurnitureLieInsideTheirRooms)
     EXPECT_LT(o.z, 3.0);
     types.insert(o.type);
   }
-  for (const char* t : {"monitor", "person", "toilet", "washbasin", "whiteboard", "fire_extinguisher"})
+  // Toilets and washbasins have probability 1 in the (at least one) toilet room; dozens of offices and people trials.
+  for (const char* t : {"monitor", "person", "toilet", "washbasin"})
   {
     EXPECT_EQ(types.count(t), 1u) << t;
   }
@@ -477,8 +477,8 @@ styles:
   }
   ASSERT_NE(office, nullptr);
   ASSERT_NE(lab, nullptr);
-  EXPECT_DOUBLE_EQ(office->weight, 2.0);     // from defaults
-  EXPECT_DOUBLE_EQ(office->area.min, 5.0);   // from the style
+  EXPECT_DOUBLE_EQ(office->weight, 2.0);    // from defaults
+  EXPECT_DOUBLE_EQ(office->area.min, 5.0);  // from the style
   EXPECT_DOUBLE_EQ(office->area.max, 20.0);
   EXPECT_EQ(office->furniture.count("desk"), 1u);  // built-in, untouched
   ASSERT_FALSE(lab->objects.empty());
@@ -546,8 +546,8 @@ TEST(WorldConfig, GenerateRejectsInvalidConfigs)
 
 TEST(WorldConfig, NamesRoundTrip)
 {
-  for (auto layout : {sp::WorldLayout::STRAIGHT, sp::WorldLayout::L_SHAPE, sp::WorldLayout::T_JUNCTION,
-                      sp::WorldLayout::LOOP})
+  for (auto layout :
+       {sp::WorldLayout::STRAIGHT, sp::WorldLayout::L_SHAPE, sp::WorldLayout::T_JUNCTION, sp::WorldLayout::LOOP})
   {
     sp::WorldLayout parsed = sp::WorldLayout::LOOP;
     ASSERT_TRUE(sp::parseWorldLayout(sp::worldLayoutName(layout), &parsed));

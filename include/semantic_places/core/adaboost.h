@@ -15,6 +15,9 @@
  * not a positive vote). Probability: P(y=+1|x) = 1 / (1 + exp(-2 (a F(x) + b))) (boosting.md section 1; a = 1,
  * b = 0 is the papers' uncalibrated form, (a, b) from Platt scaling on the validation set is the calibrated one).
  *
+ * BoostingConfig::histogram_bins > 0 selects a faster histogram variant of the search instead (thresholds on
+ * quantile-bin edges only; exact for features with few distinct values such as object counts).
+ *
  * The input must be NaN-free (the caller guarantees it); +-Inf feature values are handled exactly.
  */
 #ifndef SEMANTIC_PLACES_CORE_ADABOOST_H
@@ -75,6 +78,11 @@ struct BoostingConfig
   std::uint64_t seed = 1;             ///< seeds that split (the only randomness)
   bool calibrate = true;              ///< fit (a, b) by Platt scaling on the validation set (else a = 1, b = 0)
   int progress_every = 50;            ///< rounds between progress lines (<= 0: none)
+  /// Stump search (boosting.md section 3): 0 = the exact presorted search (the paper's optimal stumps); 2..256 =
+  /// the histogram variant: each feature is quantised once per problem into at most this many quantile bins
+  /// (uint8 codes; a bin never splits equal values) and thresholds lie on bin edges only. Exact for features with
+  /// at most this many distinct values; otherwise r_t can only be lower. The result is an ordinary model.
+  int histogram_bins = 0;
 
   /// True when feature f is searched with Eq. 2 interval stumps.
   bool usesInterval(std::size_t f) const
@@ -312,6 +320,15 @@ bool fitPlattScaling(const std::vector<double>& margins, const std::vector<std::
  */
 WeakClassifier fitStump(const float* values, const std::int8_t* labels, const double* d, std::size_t n,
                         WeakLearnerKind kind, double* r);
+
+/**
+ * The best weak classifier of one feature by the histogram search of the trainer (BoostingConfig::histogram_bins):
+ * values quantised into at most bins (2..256) quantile bins, thresholds on bin edges only. Equals fitStump when the
+ * values have at most bins distinct values. Arguments as fitStump.
+ * @throws std::invalid_argument when bins is outside 2..256.
+ */
+WeakClassifier fitHistogramStump(const float* values, const std::int8_t* labels, const double* d, std::size_t n,
+                                 WeakLearnerKind kind, int bins, double* r);
 
 }  // namespace semantic_places
 

@@ -109,6 +109,14 @@ bool datasetFromSequence(const ScanSequence& sequence, const ClassMap& class_map
                          const LaserFeatureExtractor& extractor, const ScanPolicy& policy, Dataset* out,
                          SkipCounts* skipped, std::string* error);
 
+/**
+ * Takes features out of training (ours): every column of *data whose name starts with one of prefixes is set to 0
+ * in every row, so no weak classifier can split on it (a constant column only offers the constant classifier,
+ * which every other feature offers too). The model keeps the full feature vector. An empty prefix is ignored.
+ * @return the number of columns masked.
+ */
+std::size_t maskFeatures(const std::vector<std::string>& prefixes, Dataset* data);
+
 /// Extracts features of many scans in parallel; valid[i] = 0 where the scan has no valid beam.
 void extractAll(const std::vector<const LaserScan*>& scans, const LaserFeatureExtractor& extractor,
                 const ScanPolicy& policy, int threads, std::vector<float>* features, std::vector<uint8_t>* valid);

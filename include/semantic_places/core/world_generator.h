@@ -8,7 +8,11 @@
  * WorldConfig::wall_thickness is centred on every boundary between two different regions (the corridor rectangles
  * form one region, so there is no wall between them), and the outline gets WorldConfig::outer_wall_thickness.
  * Every room is connected by a doorway to the corridor or, when it has no usable corridor wall, to a neighbouring
- * room that is already connected, so every room is reachable when closed doors are treated as passable.
+ * room that is already connected, so every room is reachable when closed doors are treated as passable. Inside a
+ * room no two door swing zones overlap; furniture and floor-standing objects stay out of them and are only kept
+ * when a flood fill shows that the room's free floor is still in one piece, so every free cell of the map is
+ * reachable from the corridor (a cell or two that a half-open leaf encloses at its hinge becomes part of the leaf).
+ * Doorway labels cover the wall gap widened by WorldConfig::doorway_label_depth beyond both wall faces.
  *
  * Grids (World::occupancy, World::labels) follow the labelled-map format (../shared/data/README.md): row 0 at the
  * top, pixel (c, r) covers x in [x0 + c*res, x0 + (c+1)*res], y in [y0 + (H-1-r)*res, y0 + (H-r)*res].
@@ -26,10 +30,9 @@
 
 #include <cstdint>
 #include <map>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace semantic_places
 {
@@ -135,9 +138,9 @@ struct ObjectRule
   ObjectPlacement placement = ObjectPlacement::FLOOR;  ///< where it goes
   double probability = 0.0;                            ///< chance of each of max_count trials to place one
   int max_count = 1;                                   ///< number of trials per room
-  double z = 0.0;           ///< m, height of the object's centre above the floor (above the surface for SURFACE)
-  double width = 0.3;       ///< m, footprint along the wall (FLOOR_WALL footprints are occupied in the map)
-  double depth = 0.3;       ///< m, footprint away from the wall
+  double z = 0.0;               ///< m, height of the object's centre above the floor (above the surface for SURFACE)
+  double width = 0.3;           ///< m, footprint along the wall (FLOOR_WALL footprints are occupied in the map)
+  double depth = 0.3;           ///< m, footprint away from the wall
   std::vector<std::string> on;  ///< SURFACE only: furniture kinds allowed (empty: any surface)
 };
 
@@ -162,7 +165,7 @@ struct WorldConfig
 {
   WorldConfig();
 
-  std::string style = "default";          ///< style name, recorded in the output (provenance only)
+  std::string style = "default";           ///< style name, recorded in the output (provenance only)
   WorldLayout layout = WorldLayout::LOOP;  ///< corridor layout
   double width = 60.0;                     ///< m, building extent along x (outer wall to outer wall)
   double height = 40.0;                    ///< m, building extent along y
@@ -174,7 +177,7 @@ struct WorldConfig
   WorldRange room_depth{4.0, 6.5};         ///< m, room extent away from the corridor (deeper blocks get rows)
   double large_room_probability = 0.15;    ///< chance that a room along the corridor is drawn from large_room_width
   WorldRange large_room_width{6.0, 10.0};  ///< m
-  double end_room_probability = 0.5;       ///< STRAIGHT: chance of a room block across each corridor end
+  double end_room_probability = 0.5;       ///< chance of a room block across each corridor end (not LOOP)
   double wall_thickness = 0.15;            ///< m, interior walls (rounded to whole cells)
   double outer_wall_thickness = 0.3;       ///< m, facade walls (>= wall_thickness)
   WorldRange door_width{0.7, 1.2};         ///< m, clear opening width
@@ -183,15 +186,15 @@ struct WorldConfig
   double door_half_open_probability = 0.3;
   double door_closed_probability = 0.2;
   WorldRange half_open_angle{0.6981, 1.3090};  ///< rad, leaf angle from the closed position (40..75 deg)
-  double doorway_label_depth = 0.3;             ///< m, the doorway label extends this far either side of the wall
-  double second_door_probability = 0.3;         ///< chance of a second corridor door for a room with a long wall
-  double neighbour_door_probability = 0.1;      ///< chance of an extra door between two adjacent rooms
-  double clutter_density = 0.35;                ///< fraction of a room's wall length lined with furniture
-  double chair_probability = 0.8;               ///< chance of a chair at each desk / bench / table side
-  bool outside_unknown = true;                  ///< outside cells are OCCUPANCY_UNKNOWN (else OCCUPANCY_OCCUPIED)
-  std::vector<RoomTypeConfig> room_types;       ///< at least one
-  std::vector<ObjectRule> common_objects;       ///< tried in every room and in the corridor (people)
-  std::vector<ObjectRule> corridor_objects;     ///< tried in the corridor only
+  double doorway_label_depth = 0.3;            ///< m, the doorway label extends this far either side of the wall
+  double second_door_probability = 0.3;        ///< chance of a second corridor door for a room with a long wall
+  double neighbour_door_probability = 0.1;     ///< chance of an extra door between two adjacent rooms
+  double clutter_density = 0.35;               ///< fraction of a room's wall length lined with furniture
+  double chair_probability = 0.8;              ///< chance of a chair at each desk / bench / table side
+  bool outside_unknown = true;                 ///< outside cells are OCCUPANCY_UNKNOWN (else OCCUPANCY_OCCUPIED)
+  std::vector<RoomTypeConfig> room_types;      ///< at least one
+  std::vector<ObjectRule> common_objects;      ///< tried in every room and in the corridor (people)
+  std::vector<ObjectRule> corridor_objects;    ///< tried in the corridor only
 };
 
 /// A room, or the corridor (id 0, type "corridor").
@@ -213,26 +216,26 @@ struct WorldRoom
 struct WorldDoor
 {
   int id = 0;
-  double x = 0.0;                      ///< m, centre of the opening (middle of the wall)
-  double y = 0.0;                      ///< m
-  double yaw = 0.0;                    ///< rad, wall normal pointing from room_a into room_b
-  double width = 0.0;                  ///< m, clear opening width
-  DoorState state = DoorState::OPEN;   ///< leaf state
-  double opening_angle = 0.0;          ///< rad, leaf angle from closed: 0 closed, pi/2 open, in between half-open
-  int hinge_side = 1;                  ///< +1: hinge on the left of yaw (looking along yaw), -1 on the right
-  int room_a = 0;                      ///< the side the room was reached from (0 = corridor)
-  int room_b = 0;                      ///< the room the leaf swings into
+  double x = 0.0;                     ///< m, centre of the opening (middle of the wall)
+  double y = 0.0;                     ///< m
+  double yaw = 0.0;                   ///< rad, wall normal pointing from room_a into room_b
+  double width = 0.0;                 ///< m, clear opening width
+  DoorState state = DoorState::OPEN;  ///< leaf state
+  double opening_angle = 0.0;         ///< rad, leaf angle from closed: 0 closed, pi/2 open, in between half-open
+  int hinge_side = 1;                 ///< +1: hinge on the left of yaw (looking along yaw), -1 on the right
+  int room_a = 0;                     ///< the side the room was reached from (0 = corridor)
+  int room_b = 0;                     ///< the room the leaf swings into
 };
 
 /// A piece of furniture (occupied in the map).
 struct WorldFurniture
 {
-  std::string kind;     ///< desk, cabinet, shelf, counter, bench, table, chair, or a FLOOR_WALL object type
-  WorldRect rect;       ///< m, footprint (bounding box of the disc for a chair)
-  bool round = false;   ///< a disc inscribed in rect (chairs)
+  std::string kind;        ///< desk, cabinet, shelf, counter, bench, table, chair, or a FLOOR_WALL object type
+  WorldRect rect;          ///< m, footprint (bounding box of the disc for a chair)
+  bool round = false;      ///< a disc inscribed in rect (chairs)
   bool legs_only = false;  ///< only four leg blobs at the corners are occupied (tables); rect is the top
-  double height = 0.0;  ///< m, top surface height
-  double yaw = 0.0;     ///< rad, the direction its front faces (into the room for pieces along a wall)
+  double height = 0.0;     ///< m, top surface height
+  double yaw = 0.0;        ///< rad, the direction its front faces (into the room for pieces along a wall)
   int room_id = 0;
 };
 
@@ -254,12 +257,12 @@ struct World
   cv::Mat occupancy;  ///< CV_8UC1, OCCUPANCY_* values
   cv::Mat labels;     ///< CV_8UC1 class ids, non-zero only on free cells
   double resolution = 0.05;
-  double origin_x = 0.0;                 ///< m, world x of the left edge of column 0
-  double origin_y = 0.0;                 ///< m, world y of the bottom edge of the last row
-  std::map<int, std::string> classes;    ///< ids used in labels -> name
-  std::vector<WorldRoom> rooms;          ///< rooms[i].id == i; rooms[0] is the corridor
-  std::vector<WorldDoor> doors;          ///< doors[i].id == i
-  std::vector<WorldObject> objects;      ///< objects[i].id == i
+  double origin_x = 0.0;               ///< m, world x of the left edge of column 0
+  double origin_y = 0.0;               ///< m, world y of the bottom edge of the last row
+  std::map<int, std::string> classes;  ///< ids used in labels -> name
+  std::vector<WorldRoom> rooms;        ///< rooms[i].id == i; rooms[0] is the corridor
+  std::vector<WorldDoor> doors;        ///< doors[i].id == i
+  std::vector<WorldObject> objects;    ///< objects[i].id == i
   std::vector<WorldFurniture> furniture;
   double wall_thickness = 0.0;  ///< m, interior wall thickness as rasterised (whole cells)
   uint64_t seed = 0;
@@ -284,14 +287,15 @@ bool validateWorldConfig(const WorldConfig& config, std::string* error);
 bool loadWorldConfig(const std::string& path, const std::string& style, WorldConfig* config, std::string* error);
 
 /// As loadWorldConfig(), from YAML text (messages start with "<yaml>").
-bool parseWorldConfig(const std::string& yaml_text, const std::string& style, WorldConfig* config,
-                      std::string* error);
+bool parseWorldConfig(const std::string& yaml_text, const std::string& style, WorldConfig* config, std::string* error);
 
 /// The style names of a style file, in file order.
 bool listWorldStyles(const std::string& path, std::vector<std::string>* names, std::string* error);
 
 /**
- * Generates a building.
+ * Generates a building. A layout that cannot be completed (a room where no door fits) is drawn again from the
+ * same random stream, up to 20 times, so the result still depends on the seed alone. Takes about 0.2 s of one
+ * core for the default 60 x 40 m building.
  * @return false with a reason in *error when the config is invalid (validateWorldConfig()) or the building
  *         cannot be laid out; *world is then left unspecified.
  */

@@ -15,7 +15,7 @@ SETUP    := source $(WS)/devel/setup.bash
 TEST_ENV := ROS_MASTER_URI=http://127.0.0.1:11611 ROS_IP=127.0.0.1 ROS_HOME=$(WS)/ros_home \
             ROS_LOG_DIR=$(WS)/ros_home/log SEMANTIC_PLACES_DATA=$(DATA)
 
-.PHONY: all deps link-package build test checks demo bench clean help
+.PHONY: all deps link-package build test checks demo bench models clean help
 
 all: build
 
@@ -25,6 +25,7 @@ help:
 	@echo "make test   - deps + build + unit tests, rostests, catkin_lint, format and core checks"
 	@echo "make demo   - generate a building, train a classifier on it, evaluate it (data the package owns)"
 	@echo "make bench  - benchmarks (tables on stdout, JSON in bench_results/)"
+	@echo "make models - retrain the shipped default models in models/ from generated buildings"
 
 deps:
 	@bash dev/install_deps.sh
@@ -53,6 +54,9 @@ test: deps build
 
 demo: deps build
 	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/demo.sh $(CURDIR)/demo_out
+
+models: deps build
+	$(SETUP) && bash dev/train_models.sh
 
 bench: deps build
 	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/bench.sh $(CURDIR)/bench_results

@@ -7,7 +7,7 @@ set -euo pipefail
 out=${1:?usage: demo.sh OUT_DIR}
 mkdir -p "$out"
 rooms="office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room,stairs=corridor"
-scanner=(--fov 180 --beams 180 --max-range 20 --noise 0.01)
+scanner=(--fov 180 --beams 180 --max-range 20)
 
 echo "== 1. generate buildings =="
 for s in 1 2 3 101; do

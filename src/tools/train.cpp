@@ -54,8 +54,9 @@ int main(int argc, char** argv)
   args.option("fov", "DEG", "scanner field of view, degrees (the robot's own scanner!)", "360");
   args.option("beams", "N", "scanner beam count", "360");
   args.option("max-range", "M", "scanner max range L_max, metres (also the beam rules' L_max at run time)", "20");
-  args.option("noise", "M", "Gaussian range noise of the simulated scans, metres", "0.01");
-  args.option("robot-radius", "M", "clearance of sampled poses to the nearest obstacle, metres", "0.2");
+  // Defaults measured on real scans (dev/experiments/intel_transfer.md): noise 0 and a 0.35 m radius transfer best.
+  args.option("noise", "M", "Gaussian range noise of the simulated scans, metres", "0");
+  args.option("robot-radius", "M", "clearance of sampled poses to the nearest obstacle, metres", "0.35");
   args.flag("balance", "simulate equal numbers of scans per class (default: in proportion to area)");
   args.option("clutter", "D",
               "augmentation: random rectangular obstacles per m^2 drawn into the free cells of --clutter-classes "
@@ -71,7 +72,10 @@ int main(int argc, char** argv)
   args.flag("fixed-rounds", "keep all rounds instead of T at the minimum of the validation error");
   args.option("order", "ORDER", "decision-list order: 'heuristic', 'exhaustive' or the class names 'a,b,c'",
               "heuristic");
-  args.option("weak", "KIND", "weak classifiers: 'threshold' (Eq. 1) or 'interval' (Eq. 2, a superset)", "threshold");
+  args.option("weak", "KIND",
+              "weak classifiers: 'threshold' (Eq. 1, the paper's choice for laser features) or 'interval' (Eq. 2, "
+              "a superset; +0.6 to +6 points on real scans, twice the training time)",
+              "interval");
   args.option("validation-fraction", "F", "share of each class held out to choose T, the order and calibration",
               "0.25");
   args.option("threads", "N", "worker threads", "2");

@@ -240,17 +240,17 @@ TEST(Training, DatasetFromMapsWithClutterShortensRoomScansDeterministically)
 TEST(Training, MaskFeaturesZeroesTheColumnsWithTheGivenPrefixes)
 {
   Dataset d;
-  d.class_names = { "a", "b" };
-  d.feature_names = { "B8_fraction", "S_hough_ok", "B80", "P1_area" };
-  const float r0[] = { 1.f, 2.f, 3.f, 4.f };
-  const float r1[] = { 5.f, 6.f, 7.f, 8.f };
+  d.class_names = {"a", "b"};
+  d.feature_names = {"B8_fraction", "S_hough_ok", "B80", "P1_area"};
+  const float r0[] = {1.f, 2.f, 3.f, 4.f};
+  const float r1[] = {5.f, 6.f, 7.f, 8.f};
   d.add(r0, 0);
   d.add(r1, 1);
   // "B8_" matches only the first column (not "B80"); "S_" the second; "" is ignored; "X" matches nothing.
-  EXPECT_EQ(maskFeatures({ "B8_", "S_", "", "X" }, &d), 2u);
-  EXPECT_EQ(d.values, (std::vector<float>{ 0.f, 0.f, 3.f, 4.f, 0.f, 0.f, 7.f, 8.f }));
+  EXPECT_EQ(maskFeatures({"B8_", "S_", "", "X"}, &d), 2u);
+  EXPECT_EQ(d.values, (std::vector<float>{0.f, 0.f, 3.f, 4.f, 0.f, 0.f, 7.f, 8.f}));
   EXPECT_EQ(maskFeatures({}, &d), 0u);
-  EXPECT_EQ(d.labels, (std::vector<int>{ 0, 1 }));
+  EXPECT_EQ(d.labels, (std::vector<int>{0, 1}));
 }
 
 TEST(Training, ClassesOfMapsAppliesTheClassMap)

@@ -97,6 +97,8 @@ bool classesOfMaps(const std::vector<std::string>& map_paths, const ClassMap& cl
  * Samples settings.samples poses over the labelled free cells of the maps (each map gets a share proportional to
  * its candidate area), simulates the scanner, applies policy and the extractor and appends the examples whose
  * (renamed) class is in out->class_names. out->class_names must be set; feature_names are set here.
+ * settings.augmentation (off by default) draws clutter into each map (clutter_realisations maps per input map, with
+ * separate seeded streams) and drops beams; with it off the scans are exactly the plain simulator's.
  * Deterministic for a seed, whatever the thread count.
  */
 bool datasetFromMaps(const std::vector<std::string>& map_paths, const ClassMap& class_map,

@@ -4,7 +4,11 @@
  *        cv::ml::Boost on identical data, in one process (boosting.md sections 4 and 6).
  *
  * Usage: bench_boosting [--n 38500] [--test-n 10000] [--features 150] [--rounds 500] [--threads 2]
- *                       [--opencv-rounds R] [--skip-opencv] [--csv FILE --positive CLASS] [--seed S] [--json FILE]
+ *                       [--histogram-bins 256] [--opencv-rounds R] [--skip-opencv] [--csv FILE --positive CLASS]
+ *                       [--seed S] [--json FILE]
+ *
+ * Ours is run twice on the same presorted data: the exact presorted stump search (the default of the library) and
+ * the histogram variant with --histogram-bins quantile bins (BoostingConfig::histogram_bins; 0 skips that run).
  *
  * Synthetic data (default): N training and test-n test rows of F features; the first 10 are informative
  * (linear), feature 10 enters quadratically, the last 8 are small counts (ties) of which 2 are informative; the
@@ -54,6 +58,7 @@ struct Options
   int rounds = 500;
   int opencv_rounds = -1;  // -1: = rounds
   int threads = 2;
+  int histogram_bins = 256;  // 0: no histogram run
   bool skip_opencv = false;
   std::string csv;
   std::string positive;
@@ -65,8 +70,8 @@ void usage()
 {
   std::printf(
       "usage: bench_boosting [--n N] [--test-n N] [--features F] [--rounds R] [--threads T]\n"
-      "                      [--opencv-rounds R] [--skip-opencv] [--csv FILE [--positive CLASS]] [--seed S]\n"
-      "                      [--json FILE]\n");
+      "                      [--histogram-bins B (0 = none, else 2..256; default 256)] [--opencv-rounds R]\n"
+      "                      [--skip-opencv] [--csv FILE [--positive CLASS]] [--seed S] [--json FILE]\n");
 }
 
 bool parseArgs(int argc, char** argv, Options* o)
@@ -107,6 +112,10 @@ bool parseArgs(int argc, char** argv, Options* o)
     {
       o->threads = std::atoi(value("--threads"));
     }
+    else if (a == "--histogram-bins")
+    {
+      o->histogram_bins = std::atoi(value("--histogram-bins"));
+    }
     else if (a == "--skip-opencv")
     {
       o->skip_opencv = true;
@@ -142,6 +151,11 @@ bool parseArgs(int argc, char** argv, Options* o)
   if (o->rounds < 1 || o->features < 12 || o->n < 100 || o->test_n < 1)
   {
     std::fprintf(stderr, "need --rounds >= 1, --features >= 12, --n >= 100, --test-n >= 1\n");
+    return false;
+  }
+  if (o->histogram_bins != 0 && (o->histogram_bins < 2 || o->histogram_bins > 256))
+  {
+    std::fprintf(stderr, "need --histogram-bins 0 or 2..256\n");
     return false;
   }
   if (o->opencv_rounds < 0 || o->opencv_rounds > o->rounds)
@@ -369,6 +383,34 @@ int main(int argc, char** argv)
               ours_acc, ours.record().training_error.empty() ? 0.0 : ours.record().training_error.back(), ours.rounds(),
               classify_us, checksum);
 
+  // ---- ours, histogram variant (same presorted data; binning is part of its training time)
+  const bool run_histogram = opt.histogram_bins > 0;
+  double hist_train_s = 0.0;
+  double hist_total_s = 0.0;
+  double hist_acc = 0.0;
+  double hist_acc_at_cv_rounds = 0.0;
+  int hist_rounds = 0;
+  BinaryBooster hist;
+  if (run_histogram)
+  {
+    config.histogram_bins = opt.histogram_bins;
+    const auto t_hist = Clock::now();
+    hist = BinaryBooster::train(sorted, problem, config);
+    hist_train_s = since(t_hist);
+    hist_total_s = sort_s + hist_train_s;
+    hist_rounds = hist.record().rounds_trained;
+    hist_acc = accuracyOf(hist, test);
+    hist_acc_at_cv_rounds = hist_acc;
+    config.histogram_bins = 0;
+    std::printf(
+        "ours (histogram, %d bins): %d rounds: %.3f s (binning %.3f s + boosting %.3f s = %.2f ms/round), total "
+        "%.3f s incl. presort; %.2fx faster than exact\n",
+        opt.histogram_bins, hist_rounds, hist_train_s, hist.record().prepare_seconds, hist.record().boost_seconds,
+        1e3 * hist.record().boost_seconds / std::max(hist_rounds, 1), hist_total_s, ours_total_s / hist_total_s);
+    std::printf("ours (histogram): test accuracy %.4f (training error %.4f); exact %.4f\n", hist_acc,
+                hist.record().training_error.empty() ? 0.0 : hist.record().training_error.back(), ours_acc);
+  }
+
   // ---- OpenCV
   double cv_s = 0.0;
   double cv_full_s = 0.0;
@@ -420,6 +462,12 @@ int main(int argc, char** argv)
       BinaryBooster truncated = ours;
       truncated.truncate(static_cast<std::size_t>(opt.opencv_rounds));
       ours_acc_at_cv_rounds = accuracyOf(truncated, test);
+      if (run_histogram)
+      {
+        BinaryBooster hist_truncated = hist;
+        hist_truncated.truncate(static_cast<std::size_t>(opt.opencv_rounds));
+        hist_acc_at_cv_rounds = accuracyOf(hist_truncated, test);
+      }
     }
     std::printf(
         "opencv: %d rounds %.2f s (%.3f s/round), test accuracy %.4f (sign of PREDICT_SUM agrees with the "
@@ -437,6 +485,14 @@ int main(int argc, char** argv)
         "opencv %.4f\n",
         opt.rounds, extrapolated ? ", extrapolated" : "", ours_rounds, cv_full_s / ours_total_s,
         extrapolated ? ours_acc_at_cv_rounds : ours_acc, cv_acc);
+    if (run_histogram)
+    {
+      std::printf(
+          "speed-up (opencv %d rounds%s / ours histogram %d rounds incl. presort): %.1fx; test accuracy histogram "
+          "%.4f vs opencv %.4f\n",
+          opt.rounds, extrapolated ? ", extrapolated" : "", hist_rounds, cv_full_s / hist_total_s,
+          hist_acc_at_cv_rounds, cv_acc);
+    }
   }
 
   if (!opt.json.empty())
@@ -456,6 +512,18 @@ int main(int argc, char** argv)
                  sort_s, one_round_s, train_s, ours.record().boost_seconds,
                  1e3 * ours.record().boost_seconds / std::max(ours_rounds, 1), ours_total_s, ours_rounds, ours_acc,
                  classify_us);
+    if (run_histogram)
+    {
+      std::fprintf(f,
+                   "  \"histogram\": {\"bins\": %d, \"train_s\": %.6f, \"binning_s\": %.6f, \"boost_s\": %.6f, "
+                   "\"ms_per_round\": %.4f, \"total_s\": %.6f, \"rounds_trained\": %d, \"test_accuracy\": %.6f},\n",
+                   opt.histogram_bins, hist_train_s, hist.record().prepare_seconds, hist.record().boost_seconds,
+                   1e3 * hist.record().boost_seconds / std::max(hist_rounds, 1), hist_total_s, hist_rounds, hist_acc);
+    }
+    else
+    {
+      std::fprintf(f, "  \"histogram\": null,\n");
+    }
     if (opt.skip_opencv)
     {
       std::fprintf(f, "  \"opencv\": null\n}\n");
@@ -466,9 +534,11 @@ int main(int argc, char** argv)
                    "  \"opencv\": {\"rounds_timed\": %d, \"train_s\": %.6f, \"s_per_round\": %.6f, "
                    "\"train_s_at_rounds\": %.6f, \"extrapolated\": %s, \"test_accuracy\": %.6f, "
                    "\"predict_sum_agreement\": %.6f},\n  \"ours_test_accuracy_at_opencv_rounds\": %.6f,\n"
-                   "  \"speedup\": %.3f\n}\n",
+                   "  \"histogram_test_accuracy_at_opencv_rounds\": %.6f,\n"
+                   "  \"speedup\": %.3f,\n  \"histogram_speedup\": %.3f\n}\n",
                    opt.opencv_rounds, cv_s, cv_s / opt.opencv_rounds, cv_full_s, extrapolated ? "true" : "false",
-                   cv_acc, cv_sum_agree, ours_acc_at_cv_rounds, cv_full_s / ours_total_s);
+                   cv_acc, cv_sum_agree, ours_acc_at_cv_rounds, run_histogram ? hist_acc_at_cv_rounds : 0.0,
+                   cv_full_s / ours_total_s, run_histogram ? cv_full_s / hist_total_s : 0.0);
     }
     std::fclose(f);
   }

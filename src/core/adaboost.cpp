@@ -1041,8 +1041,7 @@ BinaryBooster trainWithIndex(const SortedFeatures& sorted, const BinaryProblem& 
       bf = static_cast<std::size_t>(best);
       const Index* bo = order.data() + bf * n;
       const RankStump rs = locateStump(bo, cut.data() + bf * n, wy.data(), n, config.usesInterval(bf));
-      stump =
-          rankStumpToWeak(rs, n, best, [&](std::size_t k) { return data.value(problem.rows[bo[k]], bf); });
+      stump = rankStumpToWeak(rs, n, best, [&](std::size_t k) { return data.value(problem.rows[bo[k]], bf); });
       // h_t on the training rows, from the ranks (identical to evaluating Eq. 1/2: cuts lie strictly between values).
       std::fill(h.begin(), h.end(), static_cast<std::int8_t>(-rs.inside));
       for (std::size_t k = rs.first; k <= rs.last; ++k)
@@ -1369,6 +1368,11 @@ BinaryBooster BinaryBooster::train(const SortedFeatures& sorted, const BinaryPro
   {
     throw std::invalid_argument("BinaryBooster::train: max_rounds must be >= 0");
   }
+  if (config.histogram_bins != 0 && (config.histogram_bins < 2 || config.histogram_bins > MAX_HISTOGRAM_BINS))
+  {
+    throw std::invalid_argument("BinaryBooster::train: histogram_bins must be 0 (exact search) or 2.." +
+                                std::to_string(MAX_HISTOGRAM_BINS) + ", got " + std::to_string(config.histogram_bins));
+  }
   if (!config.interval_features.empty() && config.interval_features.size() != sorted.numFeatures())
   {
     throw std::invalid_argument("BinaryBooster::train: interval_features has " +
@@ -1627,6 +1631,55 @@ WeakClassifier fitStump(const float* values, const std::int8_t* labels, const do
   w = rankStumpToWeak(rs, n, 0, [&](std::size_t k) { return values[order[k]]; });
   // The sweep's value (what the trainer compares across features), not a recomputation.
   *r = r_sweep;
+  return w;
+}
+
+WeakClassifier fitHistogramStump(const float* values, const std::int8_t* labels, const double* d, std::size_t n,
+                                 WeakLearnerKind kind, int bins, double* r)
+{
+  if (bins < 2 || bins > MAX_HISTOGRAM_BINS)
+  {
+    throw std::invalid_argument("fitHistogramStump: bins must be 2.." + std::to_string(MAX_HISTOGRAM_BINS));
+  }
+  *r = -INF;
+  WeakClassifier w;
+  if (n < 2)
+  {
+    return w;
+  }
+  std::vector<std::uint32_t> order(n);
+  std::vector<std::uint32_t> keys;
+  std::vector<std::uint32_t> tmp_keys;
+  std::vector<std::uint32_t> tmp_idx;
+  radixSortIndices(values, n, order.data(), &keys, &tmp_keys, &tmp_idx);
+  std::vector<std::uint8_t> cut(n, 0);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+  {
+    cut[k] = values[order[k]] != values[order[k + 1]] ? 1 : 0;
+  }
+  std::vector<std::uint8_t> code(n);
+  std::vector<double> edge(MAX_HISTOGRAM_BINS - 1, 0.0);
+  const int num_bins = quantiseFeature(
+      order.data(), cut.data(), n, bins, [&](std::size_t k) { return values[order[k]]; }, code.data(), edge.data());
+  std::vector<double> wy(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    wy[i] = labels[i] > 0 ? d[i] : -d[i];
+  }
+  FeatureBlock block;
+  block.count = 1;
+  BoostingConfig config;
+  config.interval_all_features = kind == WeakLearnerKind::INTERVAL;
+  std::vector<double> hist(4 * MAX_HISTOGRAM_BINS, 0.0);
+  double r_scan = -INF;
+  RankStump choice;
+  searchBinBlock(block, code.data(), &num_bins, config, wy.data(), n, hist.data(), &r_scan, &choice);
+  if (r_scan == -INF)
+  {
+    return w;
+  }
+  w = rangeToWeak(choice, static_cast<std::size_t>(num_bins), 0, [&](std::size_t b) { return edge[b]; });
+  *r = r_scan;
   return w;
 }
 

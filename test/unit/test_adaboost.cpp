@@ -603,6 +603,337 @@ TEST(AdaBoost, SubsetTrainingEqualsTrainingOnACopy)
   EXPECT_TRUE(sameStumps(a, b));
 }
 
+// ---- Histogram variant (BoostingConfig::histogram_bins, boosting.md section 3)
+
+/// Bitwise equality of the parameters of two weak classifiers (alpha excluded).
+bool sameStump(const WeakClassifier& a, const WeakClassifier& b)
+{
+  return a.feature == b.feature && a.kind == b.kind && a.polarity == b.polarity &&
+         std::memcmp(&a.theta, &b.theta, sizeof(double)) == 0 &&
+         std::memcmp(&a.theta_lo, &b.theta_lo, sizeof(double)) == 0 &&
+         std::memcmp(&a.theta_hi, &b.theta_hi, sizeof(double)) == 0;
+}
+
+TEST(AdaBoost, HistogramSearchEqualsExactSearchOnFewDistinctValues)
+{
+  // Counts 0..k-1 (k = 1..6) with at least k bins: every distinct value gets its own bin, so the histogram search
+  // sees every cut of the exact search and must return the same stump (thresholds bit for bit).
+  std::mt19937_64 rng(21);
+  int compared = 0;
+  for (int c = 0; c < 600; ++c)
+  {
+    const std::size_t n = 2 + rng() % 60;
+    const int k = 1 + static_cast<int>(rng() % 6);
+    const int bins = std::max(2, k + static_cast<int>(rng() % 3)) + (c % 7 == 0 ? 250 - k : 0);
+    const WeakLearnerKind kind = c % 2 == 0 ? WeakLearnerKind::THRESHOLD : WeakLearnerKind::INTERVAL;
+    std::vector<float> v(n);
+    std::vector<std::int8_t> y(n);
+    std::vector<double> d(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      v[i] = static_cast<float>(rng() % static_cast<std::uint64_t>(k));
+      y[i] = (rng() % 2) != 0 ? 1 : -1;
+      d[i] = std::uniform_real_distribution<double>(0.01, 1.0)(rng);
+    }
+    double r_exact = 0.0;
+    const WeakClassifier exact = fitStump(v.data(), y.data(), d.data(), n, kind, &r_exact);
+    double r_hist = 0.0;
+    const WeakClassifier hist = fitHistogramStump(v.data(), y.data(), d.data(), n, kind, bins, &r_hist);
+    if (r_exact == -INF)
+    {
+      EXPECT_EQ(r_hist, -INF) << "case " << c;
+      continue;
+    }
+    ++compared;
+    ASSERT_NEAR(r_hist, r_exact, 1e-12) << "case " << c << " k " << k << " bins " << bins;
+    EXPECT_TRUE(sameStump(hist, exact)) << "case " << c << " k " << k << " bins " << bins;
+    const double expected =
+        kind == WeakLearnerKind::INTERVAL ? bruteForceInterval(v, y, d) : bruteForceThreshold(v, y, d);
+    EXPECT_NEAR(r_hist, expected, 1e-12) << "case " << c;
+  }
+  EXPECT_GT(compared, 450);
+}
+
+TEST(AdaBoost, HistogramSearchOnContinuousValuesIsWithinBinResolution)
+{
+  // Without ties a bin holds at most ceil(n / bins) rows. Moving a cut of the exact optimum to the nearest bin edge
+  // changes the prefix sum by at most the weight W of one bin: r drops by at most 2 W (Eq. 1, one cut) or 4 W
+  // (Eq. 2, two cuts), and it can never exceed the exact r (bin edges are a subset of the cuts).
+  std::mt19937_64 rng(22);
+  double worst_gap = 0.0;
+  for (int c = 0; c < 400; ++c)
+  {
+    const std::size_t n = 40 + rng() % 300;
+    const int bins = 4 << (rng() % 4);  // 4, 8, 16, 32
+    const WeakLearnerKind kind = c % 2 == 0 ? WeakLearnerKind::THRESHOLD : WeakLearnerKind::INTERVAL;
+    std::vector<float> v(n);
+    std::vector<std::int8_t> y(n);
+    std::vector<double> d(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      v[i] = std::uniform_real_distribution<float>(-3.0f, 3.0f)(rng);
+      y[i] = (v[i] > 0.5f) != ((rng() % 4) == 0) ? 1 : -1;
+      d[i] = std::uniform_real_distribution<double>(0.01, 1.0)(rng);
+    }
+    double total = 0.0;
+    for (double w : d)
+    {
+      total += w;
+    }
+    for (double& w : d)
+    {
+      w /= total;
+    }
+    std::vector<double> sorted_d(d);
+    std::sort(sorted_d.begin(), sorted_d.end(), [](double a, double b) { return a > b; });
+    const std::size_t per_bin = (n + static_cast<std::size_t>(bins) - 1) / static_cast<std::size_t>(bins);
+    double bin_weight = 0.0;
+    for (std::size_t i = 0; i < per_bin; ++i)
+    {
+      bin_weight += sorted_d[i];
+    }
+    double r_exact = 0.0;
+    fitStump(v.data(), y.data(), d.data(), n, kind, &r_exact);
+    double r_hist = 0.0;
+    const WeakClassifier hist = fitHistogramStump(v.data(), y.data(), d.data(), n, kind, bins, &r_hist);
+    ASSERT_LE(r_hist, r_exact + 1e-12) << "case " << c;
+    const double allowed = (kind == WeakLearnerKind::INTERVAL ? 4.0 : 2.0) * bin_weight;
+    ASSERT_GE(r_hist, r_exact - allowed - 1e-12) << "case " << c << " n " << n << " bins " << bins;
+    worst_gap = std::max(worst_gap, r_exact - r_hist);
+    // The returned stump has the reported edge.
+    double own = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      own += d[i] * y[i] * hist.evaluate(&v[i]);
+    }
+    EXPECT_NEAR(own, r_hist, 1e-12) << "case " << c;
+  }
+  EXPECT_GT(worst_gap, 0.0) << "coarse bins should lose something on continuous data";
+}
+
+TEST(AdaBoost, HistogramBinsAreQuantilesAndNeverSplitTies)
+{
+  // 100 distinct values 0..99 in 8 quantile bins: the exact cut at 36.5 is not a bin edge, so the histogram search
+  // takes the best edge instead (the midpoint between the neighbouring values there).
+  std::vector<float> v;
+  std::vector<std::int8_t> y;
+  for (int i = 0; i < 100; ++i)
+  {
+    v.push_back(static_cast<float>(i));
+    y.push_back(i < 37 ? 1 : -1);
+  }
+  const std::vector<double> d(100, 0.01);
+  double r = 0.0;
+  const WeakClassifier w = fitHistogramStump(v.data(), y.data(), d.data(), 100, WeakLearnerKind::THRESHOLD, 8, &r);
+  // Quantile edges of 100 rows in 8 bins: 13, 13, 13, 13, 12, 12, 12, 12 rows -> edges after 12.5, 25.5, 38.5, ...
+  // The best edge for "+1 below 37" is 38.5 (2 errors, r = 0.96) ahead of 25.5 (11 errors, r = 0.78).
+  EXPECT_EQ(w.kind, WeakLearnerKind::THRESHOLD);
+  EXPECT_EQ(w.polarity, 1);
+  EXPECT_DOUBLE_EQ(w.theta, 38.5);
+  EXPECT_NEAR(r, 0.96, 1e-12);
+  // One huge tie group: 60 rows at 5 and 40 distinct values; the tie is never split and takes one bin.
+  std::vector<float> t(100);
+  for (int i = 0; i < 100; ++i)
+  {
+    t[static_cast<std::size_t>(i)] = i < 60 ? 5.0f : static_cast<float>(10 + i);
+    y[static_cast<std::size_t>(i)] = i < 60 ? 1 : -1;
+  }
+  const WeakClassifier tw = fitHistogramStump(t.data(), y.data(), d.data(), 100, WeakLearnerKind::THRESHOLD, 4, &r);
+  EXPECT_NEAR(r, 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(tw.theta, 0.5 * (5.0 + 70.0));
+  EXPECT_THROW(fitHistogramStump(t.data(), y.data(), d.data(), 100, WeakLearnerKind::THRESHOLD, 1, &r),
+               std::invalid_argument);
+  EXPECT_THROW(fitHistogramStump(t.data(), y.data(), d.data(), 100, WeakLearnerKind::THRESHOLD, 257, &r),
+               std::invalid_argument);
+}
+
+/// Count features 0..5 (two informative) and a binary one, two of them searched with interval stumps.
+Dataset countData(std::size_t n, std::uint64_t seed)
+{
+  Dataset d = makeDataset(6);
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const int cls = static_cast<int>(rng() % 2);
+    float row[6];
+    row[0] = static_cast<float>(cls != 0 ? rng() % 4 + 2 : rng() % 5);
+    row[1] = static_cast<float>(cls != 0 ? rng() % 3 + 1 : rng() % 6);
+    row[2] = static_cast<float>(rng() % 6);
+    row[3] = static_cast<float>((rng() % 3) == 0 ? cls : rng() % 2);
+    row[4] = static_cast<float>(rng() % 2);
+    row[5] = static_cast<float>(rng() % 6);
+    d.add(row, cls);
+  }
+  return d;
+}
+
+TEST(AdaBoost, HistogramTrainingEqualsExactTrainingOnCountFeatures)
+{
+  const Dataset train = countData(2000, 31);
+  const Dataset validation = countData(500, 32);
+  SortedFeatures sorted(train);
+  BoostingConfig config;
+  config.max_rounds = 60;
+  config.threads = 1;
+  config.interval_features = {1, 1, 0, 0, 0, 0};
+  const BinaryProblem problem = makeBinaryProblem(train, {1}, {0}, &validation);
+  const BinaryBooster exact = BinaryBooster::train(sorted, problem, config);
+  for (int bins : {6, 256})
+  {
+    config.histogram_bins = bins;
+    const BinaryBooster hist = BinaryBooster::train(sorted, problem, config);
+    // Same stumps, same r_t, alpha_t, T and calibration: r_t and the weights come from h_t alone.
+    EXPECT_TRUE(sameStumps(exact, hist)) << bins << " bins";
+    EXPECT_EQ(exact.record().edge, hist.record().edge);
+    EXPECT_EQ(exact.record().validation_error, hist.record().validation_error);
+    EXPECT_EQ(exact.calibrationA(), hist.calibrationA());
+    EXPECT_EQ(exact.calibrationB(), hist.calibrationB());
+  }
+  // Fewer bins than the 6 values: thresholds only on the edges of at most 2 bins per feature (one edge).
+  config.histogram_bins = 2;
+  config.interval_features.clear();
+  const BinaryBooster coarse = BinaryBooster::train(sorted, problem, config);
+  ASSERT_GT(coarse.rounds(), 0u);
+  std::vector<std::set<double>> thetas(6);
+  for (const WeakClassifier& w : coarse.stumps())
+  {
+    EXPECT_EQ(w.kind, WeakLearnerKind::THRESHOLD);
+    thetas[static_cast<std::size_t>(w.feature)].insert(w.theta);
+  }
+  for (const std::set<double>& s : thetas)
+  {
+    EXPECT_LE(s.size(), 1u);
+  }
+}
+
+TEST(AdaBoost, HistogramTrainingPicksTheBestBinnedStumpEveryRound)
+{
+  // Continuous and count features; replays the weights and checks each r_t against the per-feature histogram search
+  // (fitHistogramStump on the same values) and against the exact optimum (never above it).
+  const std::size_t n = 400;
+  Dataset train = noisyData(n, 8, 0.1, 33);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    train.values[i * 8 + 7] = static_cast<float>((i * 13) % 5 + static_cast<std::size_t>(train.labels[i]));
+  }
+  SortedFeatures sorted(train);
+  BoostingConfig config = plainConfig(30);
+  config.histogram_bins = 16;
+  config.interval_features = {0, 0, 0, 0, 0, 0, 1, 1};
+  const BinaryProblem problem = makeBinaryProblem(train, {1}, {0}, nullptr);
+  const BinaryBooster b = BinaryBooster::train(sorted, problem, config);
+  ASSERT_EQ(b.rounds(), 30u);
+  std::vector<std::vector<float>> cols(8, std::vector<float>(n));
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (std::size_t f = 0; f < 8; ++f)
+    {
+      cols[f][i] = train.value(i, f);
+    }
+  }
+  const std::vector<std::int8_t>& y = problem.labels;
+  double l = 0;
+  double m = 0;
+  for (std::int8_t v : y)
+  {
+    (v > 0 ? l : m) += 1;
+  }
+  std::vector<double> w(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    w[i] = y[i] > 0 ? 1.0 / (2 * l) : 1.0 / (2 * m);
+  }
+  std::vector<std::set<double>> thetas(8);
+  for (std::size_t t = 0; t < b.rounds(); ++t)
+  {
+    double sum = 0;
+    for (double v : w)
+    {
+      sum += v;
+    }
+    for (double& v : w)
+    {
+      v /= sum;
+    }
+    double best_hist = -INF;
+    double best_exact = -INF;
+    for (std::size_t f = 0; f < 8; ++f)
+    {
+      const WeakLearnerKind kind = config.usesInterval(f) ? WeakLearnerKind::INTERVAL : WeakLearnerKind::THRESHOLD;
+      double r = 0;
+      fitHistogramStump(cols[f].data(), y.data(), w.data(), n, kind, 16, &r);
+      best_hist = std::max(best_hist, r);
+      fitStump(cols[f].data(), y.data(), w.data(), n, kind, &r);
+      best_exact = std::max(best_exact, r);
+    }
+    const WeakClassifier& h = b.stumps()[t];
+    ASSERT_NEAR(b.record().edge[t], best_hist, 1e-9) << "round " << t + 1;
+    ASSERT_LE(b.record().edge[t], best_exact + 1e-12) << "round " << t + 1;
+    thetas[static_cast<std::size_t>(h.feature)].insert(h.kind == WeakLearnerKind::INTERVAL ? h.theta_lo : h.theta);
+    if (h.kind == WeakLearnerKind::INTERVAL)
+    {
+      thetas[static_cast<std::size_t>(h.feature)].insert(h.theta_hi);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      w[i] *= std::exp(-h.alpha * y[i] * h.evaluate(train.row(i)));
+    }
+  }
+  for (const std::set<double>& s : thetas)
+  {
+    EXPECT_LE(s.size(), 15u) << "16 bins have 15 edges";
+  }
+}
+
+TEST(AdaBoost, HistogramTrainingIsDeterministicAndIndependentOfThreadCount)
+{
+  Dataset train = noisyData(3000, 23, 0.1, 6);
+  for (std::size_t i = 0; i < train.size(); ++i)
+  {
+    train.values[i * 23 + 20] = static_cast<float>(i % 4);
+    train.values[i * 23 + 21] = static_cast<float>((i * 7) % 3 + train.labels[i]);
+  }
+  const Dataset validation = noisyData(500, 23, 0.1, 7);
+  SortedFeatures sorted(train, 2);
+  BoostingConfig config;
+  config.max_rounds = 60;
+  config.threads = 1;
+  config.histogram_bins = 64;
+  config.interval_features.assign(23, 0);
+  config.interval_features[20] = 1;
+  config.interval_features[21] = 1;
+  const BinaryProblem problem = makeBinaryProblem(train, {1}, {0}, &validation);
+  const BinaryBooster one = BinaryBooster::train(sorted, problem, config);
+  const BinaryBooster again = BinaryBooster::train(sorted, problem, config);
+  config.threads = 2;
+  const BinaryBooster two = BinaryBooster::train(sorted, problem, config);
+  config.threads = 3;
+  const BinaryBooster three = BinaryBooster::train(sorted, problem, config);
+  ASSERT_GT(one.rounds(), 0u);
+  EXPECT_TRUE(sameStumps(one, again));
+  EXPECT_TRUE(sameStumps(one, two));
+  EXPECT_TRUE(sameStumps(one, three));
+  EXPECT_EQ(one.calibrationA(), two.calibrationA());
+  EXPECT_EQ(one.calibrationB(), two.calibrationB());
+  // Close to the exact search on this data (64 bins of ~47 rows each).
+  config.histogram_bins = 0;
+  const BinaryBooster exact = BinaryBooster::train(sorted, problem, config);
+  EXPECT_NEAR(one.record().selectedValidationError(), exact.record().selectedValidationError(), 0.03);
+}
+
+TEST(AdaBoost, RejectsInvalidHistogramBins)
+{
+  const Dataset train = countData(50, 34);
+  SortedFeatures sorted(train);
+  const BinaryProblem problem = makeBinaryProblem(train, {1}, {0}, nullptr);
+  for (int bins : {-1, 1, 257})
+  {
+    BoostingConfig config = plainConfig(3);
+    config.histogram_bins = bins;
+    EXPECT_THROW(BinaryBooster::train(sorted, problem, config), std::invalid_argument) << bins;
+  }
+}
+
 TEST(AdaBoost, RejectsProblemsWithoutBothClasses)
 {
   Dataset d = makeDataset(1);

@@ -16,7 +16,8 @@ for i in "${!styles[@]}"; do
   maps+=("$work/world_$seed/map.yaml")
 done
 mkdir -p "$root/models"
-common=(--maps "${maps[@]}" --class-map "$rooms" --samples 38500 --seed 1 --max-range 20)
+note="make models: generate_world seeds 1000-$((999 + ${#styles[@]})), styles ${styles[*]}"
+common=(--maps "${maps[@]}" --class-map "$rooms" --samples 38500 --seed 1 --max-range 20 --note "$note")
 rosrun semantic_places train "${common[@]}" --fov 360 --beams 360 --out "$root/models/laser_360.yaml"
 rosrun semantic_places train "${common[@]}" --fov 180 --beams 180 --out "$root/models/laser_180.yaml"
 echo "models written: $root/models/laser_360.yaml $root/models/laser_180.yaml"

@@ -76,9 +76,14 @@ int main(int argc, char** argv)
               "weak classifiers: 'threshold' (Eq. 1, the paper's choice for laser features) or 'interval' (Eq. 2, "
               "a superset; +0.6 to +6 points on real scans, twice the training time)",
               "interval");
+  args.option("histogram-bins", "B",
+              "0: exact presorted stump search (Viola-Jones); 2..256: quantile-binned search, faster, exact for "
+              "features with at most B distinct values",
+              "0");
   args.option("validation-fraction", "F", "share of each class held out to choose T, the order and calibration",
               "0.25");
   args.option("threads", "N", "worker threads", "2");
+  args.option("note", "TEXT", "free text recorded in the model's training section (e.g. how the maps were made)");
   int code = 0;
   if (!args.parse(argc, argv, &code))
   {
@@ -264,6 +269,16 @@ int main(int argc, char** argv)
   config.boosting.max_rounds = static_cast<int>(rounds);
   config.boosting.select_rounds_by_validation = !args.has("fixed-rounds");
   config.boosting.threads = static_cast<int>(threads);
+  long long bins = 0;
+  if (!args.getInt("histogram-bins", &bins))
+  {
+    return tools::EXIT_BAD_INPUT;
+  }
+  if (bins != 0 && (bins < 2 || bins > 256))
+  {
+    return bad("--histogram-bins must be 0 or 2..256");
+  }
+  config.boosting.histogram_bins = static_cast<int>(bins);
   config.boosting.validation_fraction = vfrac;
   config.boosting.seed = static_cast<uint64_t>(seed);
   config.boosting.progress_every = 100;
@@ -307,6 +322,7 @@ int main(int argc, char** argv)
   va.precision(6);
   va << report.validation_accuracy;
   model.training = {
+      {"note", args.get("note")},
       {"maps", joined(maps)},
       {"scans", joined(scan_files)},
       {"class_map", class_map.toString()},
@@ -316,6 +332,7 @@ int main(int argc, char** argv)
       {"validation_examples", std::to_string(report.num_validation)},
       {"order_selection", orderSelectionName(config.order_selection)},
       {"weak_classifiers", weak},
+      {"histogram_bins", std::to_string(bins)},
       {"max_rounds", std::to_string(rounds)},
       {"clutter_density", args.get("clutter")},
       {"clutter_size", args.get("clutter-size")},

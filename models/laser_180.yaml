@@ -1,0 +1,1256 @@
+# semantic_places place model: a decision list of binary AdaBoost classifiers (Rottmann et al. 2005).
+# Stage k: F(x) = sum alpha h(x) over its stumps; positive when F > 0, else the next stage; the last class
+# in order is the default. threshold: h = +1 if polarity*f < polarity*theta else -1 (Eq. 1);
+# interval: h = polarity if theta_lo < f < theta_hi else -polarity (Eq. 2).
+# P_k = 1/(1+exp(-2(a F + b))); P(c_k|x) = P_k prod_{j<k} (1 - P_j), the last class gets the rest.
+format: semantic_places/place_model
+format_version: 1
+created_by: semantic_places train
+classes: [corridor, doorway, room]
+features:
+  set_id: mozos_bp+siemiatkowska/v1/00b6f645
+  version: 1
+  count: 215
+  names:
+    - B1_mean_diff
+    - B2_std_diff
+    - B3_mean_diff_cut_0.15
+    - B3_mean_diff_cut_0.3
+    - B3_mean_diff_cut_0.45
+    - B3_mean_diff_cut_0.6
+    - B3_mean_diff_cut_0.75
+    - B3_mean_diff_cut_0.9
+    - B3_mean_diff_cut_1.05
+    - B3_mean_diff_cut_1.2
+    - B3_mean_diff_cut_1.35
+    - B3_mean_diff_cut_1.5
+    - B3_mean_diff_cut_1.65
+    - B3_mean_diff_cut_1.8
+    - B3_mean_diff_cut_1.95
+    - B3_mean_diff_cut_2.1
+    - B3_mean_diff_cut_2.25
+    - B3_mean_diff_cut_2.4
+    - B3_mean_diff_cut_2.55
+    - B3_mean_diff_cut_2.7
+    - B3_mean_diff_cut_2.85
+    - B3_mean_diff_cut_3
+    - B3_mean_diff_cut_3.15
+    - B3_mean_diff_cut_3.3
+    - B3_mean_diff_cut_3.45
+    - B3_mean_diff_cut_3.6
+    - B3_mean_diff_cut_3.75
+    - B3_mean_diff_cut_3.9
+    - B3_mean_diff_cut_4.05
+    - B3_mean_diff_cut_4.2
+    - B3_mean_diff_cut_4.35
+    - B3_mean_diff_cut_4.5
+    - B3_mean_diff_cut_4.65
+    - B3_mean_diff_cut_4.8
+    - B3_mean_diff_cut_4.95
+    - B3_mean_diff_cut_5.1
+    - B3_mean_diff_cut_5.25
+    - B3_mean_diff_cut_5.4
+    - B3_mean_diff_cut_5.55
+    - B3_mean_diff_cut_5.7
+    - B3_mean_diff_cut_5.85
+    - B3_mean_diff_cut_6
+    - B3_mean_diff_cut_6.15
+    - B3_mean_diff_cut_6.3
+    - B3_mean_diff_cut_6.45
+    - B3_mean_diff_cut_6.6
+    - B3_mean_diff_cut_6.75
+    - B3_mean_diff_cut_6.9
+    - B3_mean_diff_cut_7.05
+    - B3_mean_diff_cut_7.2
+    - B3_mean_diff_cut_7.35
+    - B3_mean_diff_cut_7.5
+    - B4_std_diff_cut_0.15
+    - B4_std_diff_cut_0.3
+    - B4_std_diff_cut_0.45
+    - B4_std_diff_cut_0.6
+    - B4_std_diff_cut_0.75
+    - B4_std_diff_cut_0.9
+    - B4_std_diff_cut_1.05
+    - B4_std_diff_cut_1.2
+    - B4_std_diff_cut_1.35
+    - B4_std_diff_cut_1.5
+    - B4_std_diff_cut_1.65
+    - B4_std_diff_cut_1.8
+    - B4_std_diff_cut_1.95
+    - B4_std_diff_cut_2.1
+    - B4_std_diff_cut_2.25
+    - B4_std_diff_cut_2.4
+    - B4_std_diff_cut_2.55
+    - B4_std_diff_cut_2.7
+    - B4_std_diff_cut_2.85
+    - B4_std_diff_cut_3
+    - B4_std_diff_cut_3.15
+    - B4_std_diff_cut_3.3
+    - B4_std_diff_cut_3.45
+    - B4_std_diff_cut_3.6
+    - B4_std_diff_cut_3.75
+    - B4_std_diff_cut_3.9
+    - B4_std_diff_cut_4.05
+    - B4_std_diff_cut_4.2
+    - B4_std_diff_cut_4.35
+    - B4_std_diff_cut_4.5
+    - B4_std_diff_cut_4.65
+    - B4_std_diff_cut_4.8
+    - B4_std_diff_cut_4.95
+    - B4_std_diff_cut_5.1
+    - B4_std_diff_cut_5.25
+    - B4_std_diff_cut_5.4
+    - B4_std_diff_cut_5.55
+    - B4_std_diff_cut_5.7
+    - B4_std_diff_cut_5.85
+    - B4_std_diff_cut_6
+    - B4_std_diff_cut_6.15
+    - B4_std_diff_cut_6.3
+    - B4_std_diff_cut_6.45
+    - B4_std_diff_cut_6.6
+    - B4_std_diff_cut_6.75
+    - B4_std_diff_cut_6.9
+    - B4_std_diff_cut_7.05
+    - B4_std_diff_cut_7.2
+    - B4_std_diff_cut_7.35
+    - B4_std_diff_cut_7.5
+    - B5_mean_length
+    - B6_std_length
+    - B7_gaps_per_beam_thr_0.15
+    - B7_gaps_per_beam_thr_0.3
+    - B7_gaps_per_beam_thr_0.45
+    - B7_gaps_per_beam_thr_0.6
+    - B7_gaps_per_beam_thr_0.75
+    - B7_gaps_per_beam_thr_0.9
+    - B7_gaps_per_beam_thr_1.05
+    - B7_gaps_per_beam_thr_1.2
+    - B7_gaps_per_beam_thr_1.35
+    - B7_gaps_per_beam_thr_1.5
+    - B7_gaps_per_beam_thr_1.65
+    - B7_gaps_per_beam_thr_1.8
+    - B7_gaps_per_beam_thr_1.95
+    - B7_gaps_per_beam_thr_2.1
+    - B7_gaps_per_beam_thr_2.25
+    - B7_gaps_per_beam_thr_2.4
+    - B7_gaps_per_beam_thr_2.55
+    - B7_gaps_per_beam_thr_2.7
+    - B7_gaps_per_beam_thr_2.85
+    - B7_gaps_per_beam_thr_3
+    - B7_gaps_per_beam_thr_3.15
+    - B7_gaps_per_beam_thr_3.3
+    - B7_gaps_per_beam_thr_3.45
+    - B7_gaps_per_beam_thr_3.6
+    - B7_gaps_per_beam_thr_3.75
+    - B7_gaps_per_beam_thr_3.9
+    - B7_gaps_per_beam_thr_4.05
+    - B7_gaps_per_beam_thr_4.2
+    - B7_gaps_per_beam_thr_4.35
+    - B7_gaps_per_beam_thr_4.5
+    - B7_gaps_per_beam_thr_4.65
+    - B7_gaps_per_beam_thr_4.8
+    - B7_gaps_per_beam_thr_4.95
+    - B7_gaps_per_beam_thr_5.1
+    - B7_gaps_per_beam_thr_5.25
+    - B7_gaps_per_beam_thr_5.4
+    - B7_gaps_per_beam_thr_5.55
+    - B7_gaps_per_beam_thr_5.7
+    - B7_gaps_per_beam_thr_5.85
+    - B7_gaps_per_beam_thr_6
+    - B7_gaps_per_beam_thr_6.15
+    - B7_gaps_per_beam_thr_6.3
+    - B7_gaps_per_beam_thr_6.45
+    - B7_gaps_per_beam_thr_6.6
+    - B7_gaps_per_beam_thr_6.75
+    - B7_gaps_per_beam_thr_6.9
+    - B7_gaps_per_beam_thr_7.05
+    - B7_gaps_per_beam_thr_7.2
+    - B7_gaps_per_beam_thr_7.35
+    - B7_gaps_per_beam_thr_7.5
+    - B8_fraction_beams_on_lines
+    - B9_minima_distance
+    - B10_minima_angle
+    - B11_mean_ratio
+    - B12_std_ratio
+    - B13_mean_norm_length
+    - B14_std_norm_length
+    - B15_rel_gaps_per_beam_thr_0.5
+    - B16_kurtosis
+    - X1_max_range_fraction
+    - P1_area
+    - P2_perimeter
+    - P2b_area_over_perimeter
+    - P3_mean_centroid_dist
+    - P4_std_centroid_dist
+    - P5_fourier_n-1
+    - P5_fourier_n+2
+    - P5_fourier_n-2
+    - P5_fourier_n+3
+    - P5_fourier_n-3
+    - P5_fourier_n+4
+    - P5_fourier_n-4
+    - P5_fourier_n+5
+    - P5_fourier_n-5
+    - P5_fourier_n+6
+    - P5_fourier_n-6
+    - P5_fourier_n+7
+    - P5_fourier_n-7
+    - P5_fourier_n+8
+    - P5_fourier_n-8
+    - P5_fourier_n+9
+    - P5_fourier_n-9
+    - P5_fourier_n+10
+    - P5_fourier_n-10
+    - P5_fourier_n+11
+    - P5_fourier_n-11
+    - P5_fourier_n+12
+    - P5_fourier_n-12
+    - P6_ellipse_major_semi_axis
+    - P6b_ellipse_axis_ratio
+    - P7_ellipse_minor_semi_axis
+    - P8_hu1
+    - P8_hu2
+    - P8_hu3
+    - P8_hu4
+    - P8_hu5
+    - P8_hu6
+    - P8_hu7
+    - P9_norm_compactness
+    - P10_norm_eccentricity
+    - P11_form_factor_area_over_circumcircle
+    - P12_circularity
+    - P13_norm_circularity
+    - P14_mean_norm_centroid_dist
+    - P15_std_norm_centroid_dist
+    - S_hough_ok
+    - S_eccentricity
+    - S_eccentricity_conic
+    - S_compactness
+    - S_max_side_length
+    - S_span_ratio
+  config:
+    cut_min: 0.15
+    cut_step: 0.15
+    cut_count: 50
+    gap_min: 0.15
+    gap_step: 0.15
+    gap_count: 50
+    rel_gap_min: 0.5
+    rel_gap_step: 0.1
+    rel_gap_count: 1
+    normalise_counts: 1
+    include_max_range_fraction: 1
+    minima_smoothing: 0.08726646259971647
+    minima_min_separation: 0.17453292519943295
+    fourier_count: 23
+    fourier_samples: 128
+    hough_rho_step: 0.05
+    hough_theta_step: 0.017453292519943295
+    hough_min_votes: 10
+    hough_inlier_distance: 0.05
+    hough_min_points: 10
+    hough_split_gap: 0.5
+    hough_max_beam_gap: 0.05
+    hough_vote_spread: 0.08726646259971647
+    hough_normal_half_window: 0.03490658503988659
+    hough_parallel_angle: 0.17453292519943295
+    hough_corner_max_extension: 1
+    hough_max_lines: 32
+scanner:
+  fov: 3.1415926535897931
+  beams: 180
+  angle_min: -1.5707963267948966
+  max_range: 20
+  range_noise_sigma: 0
+  no_return: inf
+  unknown_is_occupied: true
+  robot_radius: 0.34999999999999998
+training:
+  note: "make models: generate_world seeds 1000-1007, styles loop office_corridor l_shape t_junction cluttered_loop loop office_corridor l_shape"
+  maps: /tmp/tmp.kFwr2EIdUn/world_1000/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1001/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1002/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1003/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1004/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1005/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1006/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1007/map.yaml
+  scans: ""
+  class_map: kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room
+  seed: 1
+  examples: 38500
+  training_examples: 28877
+  validation_examples: 9623
+  order_selection: heuristic
+  weak_classifiers: interval
+  histogram_bins: 0
+  max_rounds: 500
+  clutter_density: 0
+  clutter_size: 0.1,0.6
+  clutter_classes: room
+  clutter_realisations: 1
+  dropout: 0
+  exclude_features: ""
+  validation_accuracy: 0.945235
+decision_list:
+  order: [corridor, room, doorway]
+  stages:
+    - positive: corridor
+      negatives: [room, doorway]
+      calibration: {a: 0.6975551792042417, b: -0.46098623333726624}
+      rounds: 481
+      training_error: 0.02607611594002147
+      validation_error: 0.039488724929855556
+      stumps:
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.051346322521567345, theta_hi: 2.188251256942749, alpha: 0.8707449836714594}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7138888835906982, alpha: 0.5352879406990524}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: -1, theta_lo: 0.05312883481383324, theta_hi: 0.38149113953113556, alpha: 0.445009103590862}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.030917972326278687, theta_hi: 2.0960938930511475, alpha: 0.40140260506647}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.01955307275056839, theta_hi: 0.10335195437073708, alpha: 0.30257155716570616}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 0.4398863613605499, theta_hi: 2.518705368041992, alpha: 0.30889970312642784}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.00025986343098338693, theta_hi: 0.013833648059517145, alpha: 0.29288864831586353}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8250000178813934, alpha: 0.2236857292889089}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.19409015029668808, theta_hi: 0.8873127400875092, alpha: 0.26802840911274495}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.008379888022318482, theta_hi: 0.12569832801818848, alpha: 0.23895767236515356}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.40617023408412933, theta_hi: 0.8964884579181671, alpha: 0.22248147294942042}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.5432655215263367, theta_hi: 3.0023903846740723, alpha: 0.22544456843140698}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 0.9164671301841736, theta_hi: 2.1684271097183228, alpha: 0.18896265169471782}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.875, alpha: 0.20122258312590113}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.051346322521567345, theta_hi: 1.584299385547638, alpha: 0.2044255634564396}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.7756885886192322, theta_hi: 2.0863977670669556, alpha: 0.20282701952810456}
+        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.011914189904928207, theta_hi: 0.3705274760723114, alpha: 0.18550618121571083}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -0.3125395178794861, theta_hi: 7.982773303985596, alpha: 0.1631948857108959}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.0011654545669443905, theta_hi: 0.009271250106394291, alpha: 0.1703325190794124}
+        - {feature: 68, name: B4_std_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.03421546332538128, theta_hi: 0.08930283039808273, alpha: 0.16039328144671525}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: 1, theta_lo: 0.07226017117500305, theta_hi: 0.11358137056231499, alpha: 0.1612457732008884}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.009687943384051323, alpha: 0.18238534692257888}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.7634596526622772, theta_hi: 1.377737581729889, alpha: 0.1417028507081252}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 3.988968819612637e-05, theta_hi: 0.010669362265616655, alpha: 0.1419452836770094}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.001382811286021024, theta_hi: 0.004005718277767301, alpha: 0.13571951376865854}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.021709276363253593, theta_hi: 0.06117924489080906, alpha: 0.12933918703882927}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.296511948108673, theta_hi: 4.605204343795776, alpha: 0.13950128113092616}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 0.695008248090744, theta_hi: 2.186530590057373, alpha: 0.1480119064903507}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.008379888022318482, theta_hi: 0.14245809614658356, alpha: 0.15200802977089314}
+        - {feature: 146, name: B7_gaps_per_beam_thr_6.45, kind: threshold, polarity: 1, theta: 0.002793296007439494, alpha: 0.1491375291114308}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1751697137951851, theta_hi: 3.8224246501922607, alpha: 0.13279868404210043}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: 1, theta_lo: 0.016462129540741444, theta_hi: 0.03828244283795357, alpha: 0.1525373911776204}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.00018964058108394966, theta_hi: 0.008278582710772753, alpha: 0.12722877014653433}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.05816235952079296, theta_hi: 0.18001625686883926, alpha: 0.11574963185407608}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.041854167357087135, theta_hi: 0.0775383897125721, alpha: 0.12439989967810629}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0002462962729623541, theta_hi: 0.01893533021211624, alpha: 0.10938840467765956}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.732920378446579, theta_hi: 1.6735313534736633, alpha: 0.12578808340422254}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 1.331594705581665, theta_hi: 2.186530590057373, alpha: 0.11668940197854993}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.6194444596767426, alpha: 0.1169616988910078}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.7138888835906982, theta_hi: 0.9638888835906982, alpha: 0.12822309911197877}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.30196815729141235, theta_hi: 0.38422656059265137, alpha: 0.10447146688659067}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: threshold, polarity: 1, theta: 0.0034847698407247663, alpha: 0.1279786447804127}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.003515900927595794, theta_hi: 0.016563085839152336, alpha: 0.1155249761351926}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.0005493467615451664, theta_hi: 0.010342528112232685, alpha: 0.11232097732742839}
+        - {feature: 37, name: B3_mean_diff_cut_5.4, kind: interval, polarity: 1, theta_lo: 0.04684012196958065, theta_hi: 0.1632474586367607, alpha: 0.10736567299361476}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -1.8925882194764654e-08, theta_hi: 0.3350490927696228, alpha: 0.1266269938701031}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7694444358348846, alpha: 0.12520602743605375}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9693107008934021, theta_hi: 0.988215982913971, alpha: 0.1183566549482285}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 2.4445515871047974, theta_hi: 6.192676544189453, alpha: 0.10233747659890363}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.036361442878842354, theta_hi: 0.062376027926802635, alpha: 0.11228258839303698}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 24.449528694152832, theta_hi: 55.39283752441406, alpha: 0.1017204118568734}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.08885016664862633, theta_hi: 0.2471366450190544, alpha: 0.10898350378513903}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 5.2690091251861304e-05, theta_hi: 0.008325813338160515, alpha: 0.1015790589122515}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: -1, theta_lo: 0.03194446675479412, theta_hi: 0.29506194591522217, alpha: 0.09116426976861186}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.019298926927149296, theta_hi: 0.037527475506067276, alpha: 0.10496548862390932}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.0893777385354042, theta_hi: 0.1271827220916748, alpha: 0.098856118533358}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.005938767455518246, theta_hi: 0.01521487720310688, alpha: 0.09156355383874898}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.19093958288431168, theta_hi: 0.36114712059497833, alpha: 0.09993867066649402}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.008379888022318482, theta_hi: 0.13687150925397873, alpha: 0.10540653877144478}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.232718326151371, theta_hi: 0.5072377920150757, alpha: 0.10335510353792991}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.404352068901062, theta_hi: 2.5768707990646362, alpha: 0.10010035619936891}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 0.3007548004388809, theta_hi: 1.275675356388092, alpha: 0.10921178114700193}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.1320263743400574, theta_hi: 1.5883471369743347, alpha: 0.08608825309364676}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.0053438616450876, theta_hi: 0.011729872785508633, alpha: 0.09515641678367717}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.38090693950653076, theta_hi: 2.5523523092269897, alpha: 0.09368934937070708}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.027396301738917828, alpha: 0.088274840782312}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.07933652028441429, theta_hi: 0.5450427532196045, alpha: 0.1012851632023053}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.6027777791023254, alpha: 0.08662042361012283}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.957438200712204, theta_hi: 0.9909055233001709, alpha: 0.10861984428900923}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.13610438257455826, theta_hi: 0.22803995013237, alpha: 0.08464744835925961}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.04221799969673157, theta_hi: 0.09537902474403381, alpha: 0.08731195004758713}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9194444417953491, alpha: 0.0869787580275288}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: threshold, polarity: -1, theta: 0.01955307275056839, alpha: 0.11063478650091606}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 32.79775047302246, theta_hi: 64.57760620117188, alpha: 0.08402579867430159}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.09776536375284195, alpha: 0.08069672742446422}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.302496999502182, theta_hi: 0.7908819615840912, alpha: 0.08292373801616608}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8083333373069763, alpha: 0.08066933224349708}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.041404366493225, theta_hi: 2.736389398574829, alpha: 0.09194539516546033}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.023285744711756706, theta_hi: 0.03408477082848549, alpha: 0.0833663320864199}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.00039522413862869143, theta_hi: 0.01745188608765602, alpha: 0.08654141041374128}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.009178602136671543, theta_hi: 0.021295803599059582, alpha: 0.07687710554921863}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.04192495346069336, theta_hi: 0.12597880512475967, alpha: 0.07535297509685875}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: -1, theta_lo: 0.0027246103854849935, theta_hi: 0.01026169816032052, alpha: 0.07731766522508207}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.008665062952786684, alpha: 0.06993072824978723}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.1398797184228897, theta_hi: 0.6168080866336823, alpha: 0.07350049101590213}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.23126456141471863, theta_hi: 0.36114712059497833, alpha: 0.08122990913882927}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.03264114633202553, theta_hi: 0.05376522243022919, alpha: 0.0901977655057771}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 5.399076461791992, theta_hi: 9.125762939453125, alpha: 0.08456369188697999}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.020208236761391163, theta_hi: 0.04830722324550152, alpha: 0.08149046867289621}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02513966429978609, theta_hi: 0.16480447351932526, alpha: 0.08274395908739196}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.882702350616455, theta_hi: 15.517496109008789, alpha: 0.08068024046770189}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.29478445649147034, theta_hi: 0.6378937065601349, alpha: 0.07634130293154726}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00017862353706732392, theta_hi: 0.055423883721232414, alpha: 0.08062268422463927}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 18.507790565490723, theta_hi: 57.92825698852539, alpha: 0.07037801801350761}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.625, alpha: 0.08704025579764499}
+        - {feature: 26, name: B3_mean_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.057844746857881546, theta_hi: 0.09445849806070328, alpha: 0.0887657721891834}
+        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: -1, theta_lo: 0.01634322479367256, theta_hi: 0.05297873355448246, alpha: 0.07669604150138813}
+        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.02337632793933153, theta_hi: 0.06624985858798027, alpha: 0.0709762342395899}
+        - {feature: 186, name: P5_fourier_n+10, kind: threshold, polarity: 1, theta: 0.015448145568370819, alpha: 0.07543223312679775}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004948625108227134, alpha: 0.0766925725128502}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.340361475944519, theta_hi: 1.9969401359558105, alpha: 0.07134624402583736}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.5989952981472015, theta_hi: 0.9734121859073639, alpha: 0.08410079982179348}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: threshold, polarity: -1, theta: 0.02513966429978609, alpha: 0.07518975995231945}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.0065070390701294, theta_hi: 2.3686671257019043, alpha: 0.07866391230629505}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 11.900696754455566, theta_hi: 31.604744911193848, alpha: 0.07134014673864524}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 4.017398834228516, theta_hi: 6.113741636276245, alpha: 0.07508129997038827}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: 1, theta_lo: 0.0038495229091495275, theta_hi: 0.011460971087217331, alpha: 0.07464056779180224}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.0850842297077179, theta_hi: 0.46068979799747467, alpha: 0.07904244829618165}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.0005659022135660052, theta_hi: 0.017071155831217766, alpha: 0.07465265694593155}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.3246071934700012, theta_hi: 2.1019541025161743, alpha: 0.06517436908922469}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9805555641651154, alpha: 0.0727743256118339}
+        - {feature: 34, name: B3_mean_diff_cut_4.95, kind: interval, polarity: 1, theta_lo: 0.03859168663620949, theta_hi: 0.14680100977420807, alpha: 0.08551212934812068}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9138889014720917, alpha: 0.07073568267506594}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.055746691301465034, theta_hi: 0.44438937306404114, alpha: 0.07220314020212874}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.6846564412117004, theta_hi: 0.9734121859073639, alpha: 0.07328696149834622}
+        - {feature: 47, name: B3_mean_diff_cut_6.9, kind: interval, polarity: -1, theta_lo: 0.03073954116553068, theta_hi: 0.14486373215913773, alpha: 0.06694489396874125}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 7.883670091629028, theta_hi: 38.90891456604004, alpha: 0.07242172781397802}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.0107706785202026, theta_hi: 5.463590860366821, alpha: 0.06506028053114792}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.05308593809604645, theta_hi: 0.7080989480018616, alpha: 0.06687777548341232}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.210481882095337, theta_hi: 2.7179582118988037, alpha: 0.06648052948305098}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.010561025701463223, theta_hi: 0.025184999220073223, alpha: 0.06413444202820273}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.008878966327756643, theta_hi: 0.01475437916815281, alpha: 0.07275786643718885}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.20695964992046356, theta_hi: 0.29731401801109314, alpha: 0.07425392291968369}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.06062937341630459, theta_hi: 0.09622720628976822, alpha: 0.06947370203918209}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.19874756038188934, theta_hi: 0.31292811036109924, alpha: 0.07601676143929362}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.023390648886561394, theta_hi: 0.04807320237159729, alpha: 0.0675274537847224}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.39313584566116333, theta_hi: 0.6436716914176941, alpha: 0.061600507807687756}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.6322593092918396, theta_hi: 10.286101341247559, alpha: 0.059317680043671314}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.24291516840457916, theta_hi: 0.36114712059497833, alpha: 0.0673763068033052}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1751697137951851, theta_hi: 0.8638224303722382, alpha: 0.075582387980947}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: threshold, polarity: 1, theta: 0.009841473307460546, alpha: 0.0748616830661295}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9799958765506744, theta_hi: 0.9880020022392273, alpha: 0.07667809046213173}
+        - {feature: 193, name: P6b_ellipse_axis_ratio, kind: interval, polarity: -1, theta_lo: 1.3264684081077576, theta_hi: 7.003291368484497, alpha: 0.06734925609758895}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.03631285019218922, theta_hi: 0.12011173367500305, alpha: 0.07435514916291643}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.881831645965576, theta_hi: 9.178868770599365, alpha: 0.06400896070744813}
+        - {feature: 120, name: B7_gaps_per_beam_thr_2.55, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.01955307275056839, alpha: 0.06524526935438149}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.04221799969673157, theta_hi: 0.09462500736117363, alpha: 0.05767262704004656}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.09448159113526344, theta_hi: 0.428093358874321, alpha: 0.06394727684912797}
+        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: 1, theta_lo: 0.035801757127046585, theta_hi: 0.1036960668861866, alpha: 0.05815454177935007}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.008446714375168085, theta_hi: 0.023913073353469372, alpha: 0.06822894403024192}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.01732534635812044, theta_hi: 0.060713622719049454, alpha: 0.06598403308578564}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.017156921327114105, theta_hi: 0.0775383897125721, alpha: 0.061957622936503434}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9722141027450562, theta_hi: 0.988215982913971, alpha: 0.07511007312768854}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7916666567325592, alpha: 0.06400198788801328}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 1.6693010926246643, theta_hi: 2.1885470151901245, alpha: 0.07009919659762505}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0008961057174019516, theta_hi: 0.014020180329680443, alpha: 0.06902423026760289}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.10086355358362198, theta_hi: 0.24655651301145554, alpha: 0.06914947792987544}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 0.8850778341293335, theta_hi: 5.356132745742798, alpha: 0.0682904167958459}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.2637587785720825, theta_hi: 3.685291886329651, alpha: 0.06176563727387046}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.030917972326278687, theta_hi: 1.6640685200691223, alpha: 0.06042164313577587}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: -0.00022510666167363524, theta_hi: 0.005846440559253097, alpha: 0.058434545873090216}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.020993187092244625, theta_hi: 0.038397062569856644, alpha: 0.061525082919055035}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.27620500326156616, theta_hi: 0.3840717524290085, alpha: 0.05940204014542176}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: threshold, polarity: 1, theta: 0.08643192797899246, alpha: 0.07248500202492084}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.034779708832502365, theta_hi: 0.0375556405633688, alpha: 0.06959852457554537}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9754636287689209, theta_hi: 0.9830588698387146, alpha: 0.07343497276881841}
+        - {feature: 42, name: B3_mean_diff_cut_6.15, kind: interval, polarity: 1, theta_lo: 0.04669380746781826, theta_hi: 0.07419618964195251, alpha: 0.05851161439666767}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.021670578978955746, theta_hi: 0.029332738369703293, alpha: 0.06432314731282851}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.25852102041244507, theta_hi: 0.36114712059497833, alpha: 0.06267733802638024}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.010478143580257893, theta_hi: 0.01521487720310688, alpha: 0.059588097452322096}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 5.196475505828857, theta_hi: 15.517496109008789, alpha: 0.07135639793509169}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02513966429978609, theta_hi: 0.1089385449886322, alpha: 0.060995557626633376}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 9.60099458694458, theta_hi: 26.849848747253418, alpha: 0.0631711028085335}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.7116281986236572, theta_hi: 5.463590860366821, alpha: 0.06177332267271596}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.020208236761391163, theta_hi: 0.11971235275268555, alpha: 0.06466744616588327}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.055746691301465034, theta_hi: 0.3321610540151596, alpha: 0.061822325836320365}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 55.431596755981445, theta_hi: 115.5718765258789, alpha: 0.06256458653994784}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.008182552643120289, theta_hi: 0.013909616507589817, alpha: 0.062238961981528874}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.0278435330837965, theta_hi: 0.24655651301145554, alpha: 0.0584539726749685}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 9.242896521755029e-05, theta_hi: 0.007559766992926598, alpha: 0.06694503964101195}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.5694444477558136, alpha: 0.06366582555205036}
+        - {feature: 43, name: B3_mean_diff_cut_6.3, kind: interval, polarity: 1, theta_lo: 0.09572840481996536, theta_hi: 0.1835513412952423, alpha: 0.07158302324588048}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.04031297564506531, theta_hi: 0.144425630569458, alpha: 0.0628295114101774}
+        - {feature: 146, name: B7_gaps_per_beam_thr_6.45, kind: threshold, polarity: 1, theta: 0.002793296007439494, alpha: 0.06161547437378933}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.1644582450389862, theta_hi: 0.2603064775466919, alpha: 0.06609786251244117}
+        - {feature: 178, name: P5_fourier_n+6, kind: threshold, polarity: 1, theta: 0.030131325125694275, alpha: 0.061122279246705054}
+        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: threshold, polarity: -1, theta: 0.03072625771164894, alpha: 0.06022361613310544}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 32.07468795776367, theta_hi: 65.93991088867188, alpha: 0.05822554174420749}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.489158630371094, theta_hi: 40.42116928100586, alpha: 0.05769715996657873}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: -1, theta_lo: 0.012859073467552662, theta_hi: 0.025993102230131626, alpha: 0.05552474977992408}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.8638224303722382, theta_hi: 1.9844181537628174, alpha: 0.05517353426449511}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: 1, theta_lo: 0.015852488577365875, theta_hi: 0.05185123719274998, alpha: 0.05377142185155781}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 20.590364456176758, theta_hi: 74.53126525878906, alpha: 0.06109981039979874}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.020417073741555214, theta_hi: 0.06132885068655014, alpha: 0.05542187003698046}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 1.9971042275428772, theta_hi: 6.600125789642334, alpha: 0.05501178053503777}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.2518838346004486, theta_hi: 0.80850949883461, alpha: 0.05416463705010008}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.5926657617092133, theta_hi: 0.964526355266571, alpha: 0.06545811256153759}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.3064783662557602, theta_hi: 0.47271057963371277, alpha: 0.05888001811722596}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.0625188834965229, theta_hi: 0.3007085621356964, alpha: 0.05871746383351208}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 29.960729598999023, theta_hi: 55.39283752441406, alpha: 0.05823554478315558}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 18.058237075805664, theta_hi: 32.80560493469238, alpha: 0.05262871384537814}
+        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.11573418229818344, theta_hi: 0.26828671991825104, alpha: 0.05139835080918907}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.15145143866539001, theta_hi: 0.22891100496053696, alpha: 0.06331728339475427}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.005535106640309095, theta_hi: 0.10098438337445259, alpha: 0.05959121782374664}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.031371401622891426, theta_hi: 0.13131768256425858, alpha: 0.06249644572727048}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.1628873348236084, theta_hi: 2.8315857648849487, alpha: 0.05842237095736755}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.2030859962105751, theta_hi: 0.36114712059497833, alpha: 0.05566048737516916}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.002732734428718686, theta_hi: 0.004862821893766522, alpha: 0.051674594131732456}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.14120455086231232, theta_hi: 0.16748735308647156, alpha: 0.06739451689328281}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.026135912165045738, theta_hi: 0.05068974941968918, alpha: 0.053910933834440684}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.4666171073913574, theta_hi: 1.8801020383834839, alpha: 0.05635844498281471}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.005859595723450184, theta_hi: 0.010188035201281309, alpha: 0.06321809426027182}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.1323770508170128, theta_hi: 0.21028975397348404, alpha: 0.058600957389155564}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: -1, theta_lo: 0.023499315604567528, theta_hi: 0.07926259562373161, alpha: 0.057120103980166245}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.902777761220932, alpha: 0.06598660331478318}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.018371366895735264, theta_hi: 0.08749249204993248, alpha: 0.05686290820821348}
+        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.0053438616450876, theta_hi: 0.07890241965651512, alpha: 0.06125064945082237}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.12871703505516052, theta_hi: 0.24004395306110382, alpha: 0.06185942498396421}
+        - {feature: 68, name: B4_std_diff_cut_2.55, kind: interval, polarity: 1, theta_lo: 0.0556499008089304, theta_hi: 0.13957540690898895, alpha: 0.05736194986730357}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.022257000207901, theta_hi: 0.07447824999690056, alpha: 0.06152199028224803}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.12670321762561798, theta_hi: 0.15824086219072342, alpha: 0.05590413998365236}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.640134871006012, theta_hi: 1.9956278800964355, alpha: 0.05683342140891655}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.013966480735689402, theta_hi: 0.14804469048976898, alpha: 0.05193241803733865}
+        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: threshold, polarity: -1, theta: 0.013966480735689402, alpha: 0.06253952745704251}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.011854521464556456, theta_hi: 0.06799879297614098, alpha: 0.058242979884245746}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.4767075479030609, theta_hi: 0.8004721403121948, alpha: 0.052717025984953716}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.01562571432441473, theta_hi: 0.03395038843154907, alpha: 0.0497973993150533}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: 1, theta_lo: 0.04675821214914322, theta_hi: 0.05888869799673557, alpha: 0.0484988433103034}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.00569654768332839, theta_hi: 0.0089236656203866, alpha: 0.05626295968404186}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9805555641651154, alpha: 0.05849795696756843}
+        - {feature: 28, name: B3_mean_diff_cut_4.05, kind: interval, polarity: 1, theta_lo: 0.027624359354376793, theta_hi: 0.08582601696252823, alpha: 0.05770822658889791}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.032640133053064346, theta_hi: 0.13991482555866241, alpha: 0.05816732100460376}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.6416666805744171, alpha: 0.05245805819853506}
+        - {feature: 95, name: B4_std_diff_cut_6.6, kind: interval, polarity: 1, theta_lo: 0.3121062368154526, theta_hi: 0.34324780106544495, alpha: 0.058600817822726026}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.047987062484025955, theta_hi: 0.05905359238386154, alpha: 0.05796538875222465}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.21084007620811462, theta_hi: 0.35098543763160706, alpha: 0.050888162280400814}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: -1, theta_lo: 3.8382461071014404, theta_hi: 4.576953649520874, alpha: 0.051589969487076545}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.10686377063393593, theta_hi: 0.13573580980300903, alpha: 0.05795896228447853}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 9.04626989364624, theta_hi: 42.50740051269531, alpha: 0.05145464068399811}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 20.941414833068848, theta_hi: 65.93991088867188, alpha: 0.06039564018929445}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.939121276140213, theta_hi: 2.687308669090271, alpha: 0.05434394422690385}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 10.397723197937012, theta_hi: 32.73337173461914, alpha: 0.05158616946443516}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.008379888022318482, theta_hi: 0.15921787917613983, alpha: 0.05702186475536291}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.018798268400132656, theta_hi: 0.022419600747525692, alpha: 0.05956438587524777}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0014366215909831226, theta_hi: 0.0035203659208491445, alpha: 0.05764466438973979}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.012167778797447681, theta_hi: 0.020156504586338997, alpha: 0.05231756488525114}
+        - {feature: 65, name: B4_std_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.0387326180934906, theta_hi: 0.12674988061189651, alpha: 0.0497189560233031}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: 1, theta_lo: 0.008432981558144093, theta_hi: 0.09054073691368103, alpha: 0.05387612697206038}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.04753411374986172, theta_hi: 0.14733774214982986, alpha: 0.06011181910643161}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: 1, theta_lo: 0.04675821214914322, theta_hi: 0.0699891522526741, alpha: 0.05474660656080228}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.5186564922332764, theta_hi: 0.8784157037734985, alpha: 0.04832034221508998}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -0.8745714128017426, theta_hi: 6.424189329147339, alpha: 0.05129972906065221}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.28202755749225616, theta_hi: 0.36114712059497833, alpha: 0.05073298461868172}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.006022564135491848, theta_hi: 0.09582717344164848, alpha: 0.060009606783107045}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.0037143760127946734, theta_hi: 0.012336075771600008, alpha: 0.050554945064083326}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.012172228656709194, theta_hi: 0.02023349702358246, alpha: 0.048580939441537595}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.005413474980741739, theta_hi: 0.008110221475362778, alpha: 0.05444219935210289}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0011989676859229803, theta_hi: 0.005018275463953614, alpha: 0.049418300550911384}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.023305636830627918, theta_hi: 0.03243378363549709, alpha: 0.050446217227512226}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: threshold, polarity: -1, theta: 0.02513966429978609, alpha: 0.050495735916760785}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 0.541082352399826, theta_hi: 2.084741950035095, alpha: 0.056164932515138065}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.549170970916748, theta_hi: 1.6735313534736633, alpha: 0.04850387377986726}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.0025441270554438233, alpha: 0.04713092404205447}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.008193233981728554, theta_hi: 0.013411150313913822, alpha: 0.050866696883038354}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.0052666987758129835, theta_hi: 0.009009568486362696, alpha: 0.05075566185113657}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.0016230493201874197, theta_hi: 0.005859595723450184, alpha: 0.049315353359754385}
+        - {feature: 186, name: P5_fourier_n+10, kind: threshold, polarity: 1, theta: 0.014757244382053614, alpha: 0.046099769384642914}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.3100937455892563, theta_hi: 0.4390571862459183, alpha: 0.05365366336231565}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.547222226858139, alpha: 0.05685443299806544}
+        - {feature: 45, name: B3_mean_diff_cut_6.6, kind: interval, polarity: 1, theta_lo: 0.14086799323558807, theta_hi: 0.2339813932776451, alpha: 0.05949378528883881}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.02367869857698679, theta_hi: 0.10098438337445259, alpha: 0.06059605561543587}
+        - {feature: 82, name: B4_std_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.13659237325191498, theta_hi: 0.3007935732603073, alpha: 0.05266558678335012}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.0005493467615451664, theta_hi: 0.00426690629683435, alpha: 0.04983032626634051}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.1054390668869019, theta_hi: 1.6640685200691223, alpha: 0.05520675715084962}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.1511436253786087, theta_hi: 0.19971581548452377, alpha: 0.0520602148500409}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -3.0829829800183006e-09, theta_hi: 3.678331061962581e-08, alpha: 0.053420509383740905}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 20.315589904785156, theta_hi: 97.89784622192383, alpha: 0.05455016403141878}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 5.2690091251861304e-05, theta_hi: 0.01137395016849041, alpha: 0.05524381710125708}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.479743003845215, theta_hi: 3.2415499687194824, alpha: 0.052417056527399794}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.000700392498401925, theta_hi: 0.02212184015661478, alpha: 0.046899944639937775}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.6055024862289429, theta_hi: 1.412839114665985, alpha: 0.05440162224714411}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.5003984272480011, theta_hi: 0.6436716914176941, alpha: 0.05015582694988415}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.01192164421081543, theta_hi: 0.03458447754383087, alpha: 0.049904850999062896}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9708704054355621, theta_hi: 0.9900297820568085, alpha: 0.04814286161389494}
+        - {feature: 35, name: B3_mean_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.03626205772161484, theta_hi: 0.06559977680444717, alpha: 0.05484513342331205}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1751697137951851, theta_hi: 1.0409061908721924, alpha: 0.044973639510298195}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.004279804416000843, theta_hi: 0.005748743424192071, alpha: 0.052366574717266044}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.03505493700504303, theta_hi: 0.07802281528711319, alpha: 0.0531147103658334}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.0029271533712744713, theta_hi: 0.017352262511849403, alpha: 0.05227881486610082}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.014427269343286753, theta_hi: 1.287497341632843, alpha: 0.053542605178592814}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.008379888022318482, theta_hi: 0.18715083599090576, alpha: 0.0573746017562829}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 7.6036131381988525, theta_hi: 38.56806945800781, alpha: 0.05370337635407271}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02513966429978609, theta_hi: 0.1089385449886322, alpha: 0.04368147049508066}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.0795215591788292, theta_hi: 0.18139168620109558, alpha: 0.05537894615957853}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7694444358348846, alpha: 0.05229898876581213}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.055746691301465034, theta_hi: 0.3694216161966324, alpha: 0.04856801994851214}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.06595157086849213, theta_hi: 0.10321388393640518, alpha: 0.04781515912058974}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -2.0719203348562587e-05, theta_hi: 0.00017922292317962274, alpha: 0.05554624215640668}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -1.045666593313399e-07, theta_hi: 0.00034870933450292796, alpha: 0.04741760420206595}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.005535106640309095, theta_hi: 0.08045441284775734, alpha: 0.04566272399816784}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9739822149276733, theta_hi: 0.9906056225299835, alpha: 0.05261263764550458}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.3137711137533188, theta_hi: 0.8349665403366089, alpha: 0.05000849352115159}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.017126111313700676, theta_hi: 0.021627191454172134, alpha: 0.04745856310621744}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.009646003134548664, theta_hi: 0.01139710983261466, alpha: 0.057770563924748275}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: -1, theta_lo: 0.0029631711076945066, theta_hi: 0.005007556406781077, alpha: 0.051022747217189}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.02812033426016569, theta_hi: 0.0403725765645504, alpha: 0.04648985752732866}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.013837070669978857, theta_hi: 0.01973794400691986, alpha: 0.05274038134724599}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1510859727859497, theta_hi: 3.6284669637680054, alpha: 0.04852423703471044}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.006376371718943119, theta_hi: 0.12002730369567871, alpha: 0.05096353935003241}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 20.90396499633789, theta_hi: 60.4999885559082, alpha: 0.05396167709638399}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 22.937567710876465, theta_hi: 42.338857650756836, alpha: 0.04689038215656084}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.037419186905026436, theta_hi: 0.16368835419416428, alpha: 0.04456800234280025}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.0669898986816406, theta_hi: 15.517496109008789, alpha: 0.0549328684415833}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 20.66815185546875, theta_hi: 58.14218711853027, alpha: 0.04779003796397934}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.020797586999833584, theta_hi: 0.0953422375023365, alpha: 0.05131448107980353}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.02433469519019127, theta_hi: 0.08043496683239937, alpha: 0.050352698873320424}
+        - {feature: 28, name: B3_mean_diff_cut_4.05, kind: interval, polarity: 1, theta_lo: 0.01660079788416624, theta_hi: 0.08582601696252823, alpha: 0.048238910880142656}
+        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.31477321684360504, theta_hi: 0.34126849472522736, alpha: 0.055638557827785484}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.11578894406557083, theta_hi: 0.13094958662986755, alpha: 0.05129285704264707}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.05208505317568779, theta_hi: 0.0628785565495491, alpha: 0.05473623405267228}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.009126946795731783, theta_hi: 0.013305005617439747, alpha: 0.04914059070508216}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: -1, theta_lo: 0.005557220429182053, theta_hi: 0.04441932961344719, alpha: 0.04918684503751445}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0008961057174019516, theta_hi: 0.00787670724093914, alpha: 0.04783432467104623}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 25.24594211578369, theta_hi: 53.41695594787598, alpha: 0.0445797217522564}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.2066895961761475, theta_hi: 2.285445809364319, alpha: 0.0458041954157486}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.045367956161499, theta_hi: 1.607260525226593, alpha: 0.04689502066857359}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.7266521453857422, theta_hi: 0.8743855953216553, alpha: 0.047600636432201034}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.010474597569555044, theta_hi: 0.029084287583827972, alpha: 0.05045610371871161}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: 1, theta_lo: 0.0145672089420259, theta_hi: 0.046681562438607216, alpha: 0.045882045167758574}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.021712305955588818, theta_hi: 0.05574418976902962, alpha: 0.04870066443151594}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.020696253515779972, theta_hi: 0.0289175845682621, alpha: 0.04597812010095988}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 8.151491419994272e-05, theta_hi: 0.0021055940305814147, alpha: 0.05066919536471656}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.008837032597512007, theta_hi: 0.015214540995657444, alpha: 0.05355405045467511}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.0040734391659498215, theta_hi: 0.08235032483935356, alpha: 0.0427782405312385}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.02129680011421442, theta_hi: 0.17390625923871994, alpha: 0.05553185740998987}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.0066985879093408585, theta_hi: 0.061922645196318626, alpha: 0.04536799729979167}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.4547049403190613, theta_hi: 0.6292936205863953, alpha: 0.04814088033005245}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.007405263837426901, theta_hi: 0.011684094555675983, alpha: 0.05080024822307924}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: 1, theta_lo: 0.06255638599395752, theta_hi: 0.09291686117649078, alpha: 0.05227335845874291}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.031371401622891426, theta_hi: 0.0423191674053669, alpha: 0.04407336416614783}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.030917972326278687, theta_hi: 3.685291886329651, alpha: 0.05629412288844032}
+        - {feature: 85, name: B4_std_diff_cut_5.1, kind: interval, polarity: -1, theta_lo: 0.24715439230203629, theta_hi: 0.26964153349399567, alpha: 0.050339124322560935}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.012336075771600008, theta_hi: 0.01776464469730854, alpha: 0.05216872584648634}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 1.1108058094978333, theta_hi: 1.9078273177146912, alpha: 0.04403275445169672}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.07961678504943848, theta_hi: 0.22938814014196396, alpha: 0.0450405111861968}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02513966429978609, theta_hi: 0.18715083599090576, alpha: 0.050665487670620506}
+        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: 1, theta_lo: 0.059428589418530464, theta_hi: 0.24037164449691772, alpha: 0.04855188230244979}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.24009040743112564, theta_hi: 0.5356541872024536, alpha: 0.04765854351616024}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: 1, theta_lo: 0.17962828278541565, theta_hi: 0.40190792083740234, alpha: 0.04793912401985401}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8083333373069763, alpha: 0.04309890646622898}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.0723014548420906, theta_hi: 0.189071886241436, alpha: 0.04677903308450308}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.01875242032110691, theta_hi: 0.04250669851899147, alpha: 0.04550054856737719}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.02635399904102087, theta_hi: 0.037664879113435745, alpha: 0.04641754757988413}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 10.397723197937012, theta_hi: 17.54302978515625, alpha: 0.048587112155528425}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.17030346393585205, theta_hi: 0.36114712059497833, alpha: 0.04561473257790324}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.10356713831424713, theta_hi: 0.7501464188098907, alpha: 0.045600968386326136}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.005859595723450184, alpha: 0.05355923599718535}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.952777773141861, alpha: 0.05025354422176807}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.8078393936157227, theta_hi: 10.377814769744873, alpha: 0.0506377863116994}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 31.53384017944336, theta_hi: 71.52420425415039, alpha: 0.04487325694593446}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9594272673130035, theta_hi: 0.9912398159503937, alpha: 0.04898301993397472}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.5805555582046509, alpha: 0.05132803460015874}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.11127025634050369, theta_hi: 0.1404200717806816, alpha: 0.0537622401062679}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.0029023521346971393, theta_hi: 0.02743933629244566, alpha: 0.045731178015077215}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 0.8850778341293335, theta_hi: 2.1866750717163086, alpha: 0.049852002512739045}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.06160144507884979, theta_hi: 0.07093783468008041, alpha: 0.0471949328858044}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.28202755749225616, theta_hi: 0.36114712059497833, alpha: 0.0513060249987309}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 20.39348602294922, theta_hi: 27.544001579284668, alpha: 0.050729238908387216}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.007164095062762499, theta_hi: 0.024355757981538773, alpha: 0.04871375501649556}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.010288689285516739, theta_hi: 0.021104014478623867, alpha: 0.04530289592767662}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.008878966327756643, theta_hi: 0.013819220941513777, alpha: 0.042761160228259425}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.003727777861058712, theta_hi: 0.01685538236051798, alpha: 0.045332636620861205}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.01520374696701765, theta_hi: 0.09582239761948586, alpha: 0.04491796939860917}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.009841473307460546, theta_hi: 0.07483125105500221, alpha: 0.04835867038616904}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.004071519710123539, theta_hi: 0.12687288969755173, alpha: 0.04287061117129758}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.21028975397348404, theta_hi: 0.7529477775096893, alpha: 0.05253969280172629}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -1.5492259860038757, theta_hi: 1.6473646759986877, alpha: 0.048919258308714623}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.24840673804283142, theta_hi: 0.5719592869281769, alpha: 0.044722197111020746}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.30249060690402985, theta_hi: 0.6764560341835022, alpha: 0.042432629784335506}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.05372775159776211, theta_hi: 0.3302134871482849, alpha: 0.04314172352192653}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 44.75699043273926, theta_hi: 67.86845016479492, alpha: 0.04822073134847126}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.02536122966557741, theta_hi: 0.0402799416333437, alpha: 0.043676058656714103}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.05729018151760101, theta_hi: 0.09646924212574959, alpha: 0.04502995926891523}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.0021372438641265035, theta_hi: 0.0035759764723479748, alpha: 0.04920862855674155}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.0005659022135660052, theta_hi: 0.0403725765645504, alpha: 0.05198393323305361}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.2660222053527832, theta_hi: 0.7670236825942993, alpha: 0.050292562138640286}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.2563766837120056, theta_hi: 3.0629643201828003, alpha: 0.05515842455494899}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.4331918954849243, theta_hi: 1.3212648630142212, alpha: 0.04971763105566519}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.013966480735689402, theta_hi: 0.14804469048976898, alpha: 0.051056472040925276}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 0.6603991389274597, theta_hi: 0.8480076193809509, alpha: 0.04890598141150112}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.05234456621110439, theta_hi: 0.07595419883728027, alpha: 0.05177736644355461}
+        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.03723536431789398, theta_hi: 0.10070113092660904, alpha: 0.042862268469392534}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.018371366895735264, theta_hi: 0.0848623625934124, alpha: 0.04276233200225587}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.008517588954418898, theta_hi: 0.024414297193288803, alpha: 0.043046725582442574}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: 1, theta_lo: 0.24009963124990463, theta_hi: 0.2681930661201477, alpha: 0.044005917023186306}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: -1, theta_lo: 0.503121554851532, theta_hi: 0.5744868516921997, alpha: 0.049706231749650415}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.2066895961761475, theta_hi: 5.431465148925781, alpha: 0.04846209169659881}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.01695171557366848, theta_hi: 0.022966774180531502, alpha: 0.049396645149477975}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1539890170097351, theta_hi: 0.16726963222026825, alpha: 0.04266305125121876}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.5671562850475311, theta_hi: 0.8638224303722382, alpha: 0.046636233715360624}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: 1, theta_lo: 0.04616380296647549, theta_hi: 0.047987062484025955, alpha: 0.04655116469922648}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.013966480735689402, theta_hi: 0.053072625771164894, alpha: 0.04969965349750483}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.20726324617862701, theta_hi: 0.36114712059497833, alpha: 0.04225433163011025}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.03129320405423641, theta_hi: 0.2611362487077713, alpha: 0.04274044002546094}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: -1, theta_lo: 0.015617006458342075, theta_hi: 0.043350961059331894, alpha: 0.04209152007565641}
+        - {feature: 26, name: B3_mean_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.015515920706093311, theta_hi: 0.055268747732043266, alpha: 0.04553338293451292}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.2707951217889786, theta_hi: 0.5058256685733795, alpha: 0.04491958465262412}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.681377410888672, theta_hi: 2.9553680419921875, alpha: 0.045636086632349894}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.08494197949767113, theta_hi: 0.12760242819786072, alpha: 0.048222638600477194}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 5.2690091251861304e-05, theta_hi: 0.017642795108258724, alpha: 0.04743424916001656}
+        - {feature: 44, name: B3_mean_diff_cut_6.45, kind: interval, polarity: 1, theta_lo: 0.1408027485013008, theta_hi: 0.19517921656370163, alpha: 0.048949769689136134}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.6861111223697662, alpha: 0.05086449346540281}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.4997193813323975, theta_hi: 10.377814769744873, alpha: 0.051347122052278565}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.007516601122915745, alpha: 0.04786043986063771}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.06516125425696373, theta_hi: 0.08643192797899246, alpha: 0.04581603968527626}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 0.8850778341293335, theta_hi: 6.950640678405762, alpha: 0.04883941388647852}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9972222149372101, alpha: 0.05141679653182818}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.1327699422836304, theta_hi: 15.517496109008789, alpha: 0.047040562208963}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.0005493467615451664, theta_hi: 0.004472639178857207, alpha: 0.04512524341370982}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.012108157388865948, theta_hi: 0.01713395956903696, alpha: 0.044344049126306774}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.005632234970107675, theta_hi: 0.010304613970220089, alpha: 0.04747243997804309}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.07404269650578499, theta_hi: 0.14253762364387512, alpha: 0.04337359908130927}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.10675051808357239, theta_hi: 0.13573580980300903, alpha: 0.037920622841073434}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 3.083371877670288, theta_hi: 5.431465148925781, alpha: 0.04419615845019268}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.2066895961761475, theta_hi: 2.819279909133911, alpha: 0.04157481387350186}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.29233328998088837, theta_hi: 0.8004721403121948, alpha: 0.04087086636080198}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.004123389255255461, theta_hi: 0.014277169946581125, alpha: 0.036616707199453195}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.005146830575540662, theta_hi: 0.01574137806892395, alpha: 0.040311527164374354}
+        - {feature: 48, name: B3_mean_diff_cut_7.05, kind: interval, polarity: -1, theta_lo: 0.02924756519496441, theta_hi: 0.12538032233715057, alpha: 0.03877094760937015}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.010650288313627243, theta_hi: 0.10098438337445259, alpha: 0.048545275894254496}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 18.390286445617676, theta_hi: 115.70639038085938, alpha: 0.04937545152458033}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -0.00355570821557194, theta_hi: 0.00013974422472529113, alpha: 0.04501246409822441}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9594416618347168, theta_hi: 0.9896190762519836, alpha: 0.043089871867809514}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 3.055428624153137, theta_hi: 30.83547019958496, alpha: 0.04442878431673434}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.3188927471637726, theta_hi: 0.6766209602355957, alpha: 0.04353856718026281}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.1319306641817093, theta_hi: 0.431859090924263, alpha: 0.04010306901101284}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.22147271037101746, theta_hi: 0.27654285728931427, alpha: 0.045661431652458284}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.4666171073913574, theta_hi: 3.3733248710632324, alpha: 0.04681350993119677}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.16480447351932526, alpha: 0.04172523138347539}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.1517513170838356, theta_hi: 0.2012372985482216, alpha: 0.04834518932238153}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.0948532819747925, theta_hi: 2.697097897529602, alpha: 0.04773521248153312}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.055746691301465034, theta_hi: 0.48396241664886475, alpha: 0.05200380347839882}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.014427269343286753, theta_hi: 0.34769898653030396, alpha: 0.043990322519614974}
+        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.0105175725184381, theta_hi: 0.07888783887028694, alpha: 0.041222156348250646}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8638888895511627, alpha: 0.04392147380791023}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: 1, theta_lo: 0.033828649669885635, theta_hi: 0.11550423130393028, alpha: 0.0400559624481159}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.008379888022318482, theta_hi: 0.15921787917613983, alpha: 0.0450131313660706}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 7.883670091629028, theta_hi: 42.75503730773926, alpha: 0.042747963966834314}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 0.7919359505176544, theta_hi: 2.124626040458679, alpha: 0.045568113410516205}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 5.03724217414856, theta_hi: 10.683902740478516, alpha: 0.04186143453513683}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.01508831512182951, theta_hi: 0.021437632851302624, alpha: 0.04383031728466831}
+        - {feature: 42, name: B3_mean_diff_cut_6.15, kind: interval, polarity: -1, theta_lo: 0.07419618964195251, theta_hi: 0.1006041094660759, alpha: 0.044940086504423354}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.008545671589672565, theta_hi: 0.018863782286643982, alpha: 0.04289641371562141}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.3321610540151596, theta_hi: 0.7529477775096893, alpha: 0.037779684798909835}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.04189944081008434, theta_hi: 0.14804469048976898, alpha: 0.04176867997759449}
+        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: threshold, polarity: -1, theta: 0.03072625771164894, alpha: 0.04593560344301233}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.08846938610076904, theta_hi: 0.24724853783845901, alpha: 0.04250901319533303}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.6464512944221497, theta_hi: 0.964526355266571, alpha: 0.04613936037973845}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.2583407759666443, theta_hi: 0.6292936205863953, alpha: 0.04902594743942086}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0015653505106456578, theta_hi: 0.10319464653730392, alpha: 0.04386171896919377}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0008986318425741047, theta_hi: 0.0250255037099123, alpha: 0.04587326833474083}
+        - {feature: 79, name: B4_std_diff_cut_4.2, kind: interval, polarity: 1, theta_lo: 0.2600882053375244, theta_hi: 0.2898651361465454, alpha: 0.04680160268852123}
+        - {feature: 95, name: B4_std_diff_cut_6.6, kind: interval, polarity: -1, theta_lo: 0.41327548027038574, theta_hi: 0.4547251909971237, alpha: 0.04484416525954887}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.012745300307869911, theta_hi: 0.015645318664610386, alpha: 0.045840526300074944}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -1.8925882194764654e-08, theta_hi: 1.7078319842767087e-06, alpha: 0.04140808061028763}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: -4.565836570691317e-05, theta_hi: 7.047880353638902e-05, alpha: 0.04651477085556552}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.0006988121604081243, theta_hi: 0.01978186145424843, alpha: 0.04429824009571985}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.006775995949283242, theta_hi: 0.016839624382555485, alpha: 0.04620378075034977}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.7334159016609192, theta_hi: 2.476797342300415, alpha: 0.044776985721944794}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 9.790443897247314, theta_hi: 32.73337173461914, alpha: 0.041715923508132906}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.084796667098999, theta_hi: 4.605204343795776, alpha: 0.04643710740530612}
+        - {feature: 81, name: B4_std_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.12951621413230896, theta_hi: 0.3274774104356766, alpha: 0.04198709901678775}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.04190577566623688, theta_hi: 0.09865106269717216, alpha: 0.04564554371968535}
+        - {feature: 93, name: B4_std_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.09420046582818031, theta_hi: 0.42829829454421997, alpha: 0.043853096887904675}
+        - {feature: 134, name: B7_gaps_per_beam_thr_4.65, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.013966480735689402, alpha: 0.042194732945841584}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 3.217117428779602, theta_hi: 10.252313613891602, alpha: 0.043630237713480964}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 6.420606374740601, theta_hi: 36.82174110412598, alpha: 0.0401906004739714}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.0107706785202026, theta_hi: 7.464569807052612, alpha: 0.041999404136747534}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: -1, theta_lo: 0.00426690629683435, theta_hi: 0.009386079851537943, alpha: 0.04034677158110742}
+        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: 1, theta_lo: 0.06049812026321888, theta_hi: 0.06522300839424133, alpha: 0.04282703374487015}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.031371401622891426, theta_hi: 0.04283379204571247, alpha: 0.051449438167581595}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.505539298057556, theta_hi: 2.714690327644348, alpha: 0.048928819003015656}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.057204391807317734, theta_hi: 0.07790392264723778, alpha: 0.04544167078894706}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.0023377089528366923, theta_hi: 0.007580079138278961, alpha: 0.042807557664107924}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: 1, theta_lo: 0.07802281528711319, theta_hi: 0.28081947565078735, alpha: 0.04207686095348907}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.0040734391659498215, theta_hi: 0.022260907106101513, alpha: 0.04606840469581074}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.009132228791713715, theta_hi: 0.04666092246770859, alpha: 0.0466564019460934}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.01520374696701765, theta_hi: 0.0651455707848072, alpha: 0.043804583151595626}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.010548082645982504, theta_hi: 0.07069288939237595, alpha: 0.04172924961391298}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.16583336144685745, theta_hi: 0.36114712059497833, alpha: 0.04016982849327898}
+        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.012392031960189342, theta_hi: 0.01656252797693014, alpha: 0.04565935979896044}
+    - positive: room
+      negatives: [doorway]
+      calibration: {a: 0.36732544845367116, b: 1.0032957850164705}
+      rounds: 472
+      training_error: 0.010665335390759735
+      validation_error: 0.023832221163012392
+      stumps:
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: 1, theta: 1.5127179026603699, alpha: 0.6077024753748924}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.005231521092355251, theta_hi: 0.04053623415529728, alpha: 0.5757588537786451}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.20431172102689743, theta_hi: 0.36264386773109436, alpha: 0.36366324880469175}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 1.2393185496330261, theta_hi: 5.398253440856934, alpha: 0.3452156536386746}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.5339069068431854, theta_hi: 1.728590965270996, alpha: 0.33318782632655813}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0009228886337950826, theta_hi: 0.006857486441731453, alpha: 0.30696206660440783}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 1.0746985077857971, theta_hi: 1.4960725903511047, alpha: 0.29045282137320244}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.016900481656193733, theta_hi: 0.04040230251848698, alpha: 0.23502759351959304}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.2172044515609741, alpha: 0.2515368404453971}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.131311058998108, theta_hi: 4.343095541000366, alpha: 0.22296668280710968}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.17741495370864868, theta_hi: 0.348866730928421, alpha: 0.20717425759513328}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0009679989889264107, theta_hi: 0.005472042364999652, alpha: 0.20740683976292215}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.49633200466632843, theta_hi: 0.7368709444999695, alpha: 0.213052409213068}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.3770674765110016, theta_hi: 0.9087860882282257, alpha: 0.18347220117576352}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.22047996520996, theta_hi: 34.85737991333008, alpha: 0.1899645264124638}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.008013321086764336, theta_hi: 0.019481324590742588, alpha: 0.16815359776336747}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.03983949311077595, theta_hi: 0.164568193256855, alpha: 0.19084597430732217}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1754794791340828, theta_hi: 2.6857569217681885, alpha: 0.16461490703484494}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0016835638089105487, theta_hi: 0.004397538024932146, alpha: 0.18802513246728836}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 0.337839275598526, theta_hi: 0.9039298593997955, alpha: 0.16652926461939896}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 0.2828235775232315, theta_hi: 9.729836463928223, alpha: 0.13856861827398184}
+        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.03420286253094673, theta_hi: 0.05561823211610317, alpha: 0.1452957967740252}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.08012362942099571, theta_hi: 0.14832784235477448, alpha: 0.16222900271899057}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.005079393740743399, theta_hi: 0.010516629088670015, alpha: 0.14938470984153807}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.04964805953204632, theta_hi: 0.09278667718172073, alpha: 0.14879324430770025}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.38687343895435333, theta_hi: 0.4963936358690262, alpha: 0.14217938944561884}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.05046801269054413, theta_hi: 0.06989207863807678, alpha: 0.15875627868458594}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.3247503787279129, theta_hi: 0.5352246463298798, alpha: 0.13980619003422656}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.02513966429978609, theta_hi: 0.08100558817386627, alpha: 0.1519791911621852}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.04748603329062462, theta_hi: 0.12011173367500305, alpha: 0.1611650969678627}
+        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: -1, theta_lo: 0.08634799718856812, theta_hi: 0.22127962112426758, alpha: 0.16252246712312016}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.010864052455872297, theta_hi: 0.04689512774348259, alpha: 0.14366228857301336}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.6406040787696838, theta_hi: 2.0271170139312744, alpha: 0.135288622726525}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.1925767660140991, theta_hi: 2.6857569217681885, alpha: 0.13775667695190946}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0005462366971187294, theta_hi: 0.004341166233643889, alpha: 0.15817302097657795}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.025571702048182487, theta_hi: 0.11888054013252258, alpha: 0.13641254491413587}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.13687150925397873, theta_hi: 0.26815642416477203, alpha: 0.1445343636038928}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9680466949939728, theta_hi: 0.9807609617710114, alpha: 0.15029213534948785}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.0977289155125618, theta_hi: 0.15806122869253159, alpha: 0.14309633484399972}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.5988733768463135, theta_hi: 0.8725978434085846, alpha: 0.12774961313753896}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.7691702842712402, theta_hi: 4.84677529335022, alpha: 0.135148993271783}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.06983240321278572, theta_hi: 0.26815642416477203, alpha: 0.15438198920869778}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 6.281722545623779, theta_hi: 17.98351287841797, alpha: 0.14471455681597775}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.6180728673934937, theta_hi: 1.740666389465332, alpha: 0.12607222249271796}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -1.0751427453215001e-05, theta_hi: 8.131255224697043e-09, alpha: 0.12022092339086403}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.01108711026608944, theta_hi: 0.028111478313803673, alpha: 0.12751934136738982}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.031530603766441345, theta_hi: 0.10430916771292686, alpha: 0.12464397341284665}
+        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.013966480735689402, alpha: 0.1342960012120256}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: 1, theta_lo: 0.010296375025063753, theta_hi: 0.026119870133697987, alpha: 0.13461377707546354}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: 1, theta_lo: 0.002168056322261691, theta_hi: 0.07632924616336823, alpha: 0.12425022246651635}
+        - {feature: 86, name: B4_std_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.17986726015806198, theta_hi: 0.3553655296564102, alpha: 0.11858595799884167}
+        - {feature: 78, name: B4_std_diff_cut_4.05, kind: interval, polarity: -1, theta_lo: 0.1395013928413391, theta_hi: 0.2571140378713608, alpha: 0.11868461223362088}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 0.0002810146106639877, theta_hi: 0.017192285507917404, alpha: 0.11696639248128354}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.002817953936755657, theta_hi: 0.006930732633918524, alpha: 0.13257227975671124}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.25389203429222107, theta_hi: 0.38302063941955566, alpha: 0.13411424583097267}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.3597913235425949, theta_hi: 0.5352993011474609, alpha: 0.13893554696647448}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.011815730016678572, theta_hi: 0.019620804116129875, alpha: 0.14555438929986184}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0006577347521670163, theta_hi: 0.0016480452613905072, alpha: 0.11911710982723402}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 23.19918727874756, theta_hi: 105.49750518798828, alpha: 0.12625903751407871}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.2636653184890747, theta_hi: 0.694788783788681, alpha: 0.1407441998564129}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.024270188994705677, theta_hi: 0.07580703496932983, alpha: 0.1011730238618019}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 1.7127869725227356, theta_hi: 5.731959342956543, alpha: 0.12429894372697264}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.015014820266515017, theta_hi: 0.0401630625128746, alpha: 0.11773633541233496}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.02660625334829092, theta_hi: 0.16371073573827744, alpha: 0.1199901383464325}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.017788536846637726, theta_hi: 0.019676486030220985, alpha: 0.12088317017379539}
+        - {feature: 119, name: B7_gaps_per_beam_thr_2.4, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.03072625771164894, alpha: 0.1261764657605487}
+        - {feature: 79, name: B4_std_diff_cut_4.2, kind: interval, polarity: 1, theta_lo: 0.22053955495357513, theta_hi: 0.3490564525127411, alpha: 0.11530064888957953}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.07767951115965843, theta_hi: 0.1729484125971794, alpha: 0.11176288350991892}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.03697947785258293, theta_hi: 0.0856027603149414, alpha: 0.11086228213216359}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9630150496959686, theta_hi: 0.9768193364143372, alpha: 0.13474881932767993}
+        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: interval, polarity: -1, theta_lo: 0.01955307275056839, theta_hi: 0.03072625771164894, alpha: 0.11841922257006325}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: -1, theta_lo: 0.12697897851467133, theta_hi: 0.5233794450759888, alpha: 0.10388366702693366}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.16617632657289505, theta_hi: 0.6265850067138672, alpha: 0.1124581215074505}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.02786797471344471, theta_hi: 0.04495178163051605, alpha: 0.11213226546209298}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.24970440566539764, theta_hi: 0.2632588893175125, alpha: 0.12056600024079576}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: 1, theta_lo: 26.972100257873535, theta_hi: 50.664113998413086, alpha: 0.12441574485462235}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.04787488095462322, theta_hi: 0.08314245566725731, alpha: 0.12234984976707437}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.006926226196810603, theta_hi: 0.028737012296915054, alpha: 0.11290221452696061}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.009831603150814772, theta_hi: 0.016594577580690384, alpha: 0.10823068861816756}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.005270854104310274, theta_hi: 0.007830151356756687, alpha: 0.10915224925799642}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.38890936970710754, theta_hi: 0.6247216165065765, alpha: 0.10700716831928227}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.395343154668808, theta_hi: 0.5188003480434418, alpha: 0.1079926248838591}
+        - {feature: 93, name: B4_std_diff_cut_6.3, kind: interval, polarity: 1, theta_lo: 0.2207970917224884, theta_hi: 0.36134448647499084, alpha: 0.10720200972324054}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.06571395322680473, theta_hi: 0.11883692443370819, alpha: 0.1056303742773427}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.02772760856896639, theta_hi: 0.10035727545619011, alpha: 0.1243043412711172}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.0125072100199759, theta_hi: 0.03711799718439579, alpha: 0.09924352967141625}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.4931832253932953, theta_hi: 0.8861756026744843, alpha: 0.09651414329701911}
+        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.1684636026620865, theta_hi: 0.396130234003067, alpha: 0.11522263870023762}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.014199560973793268, theta_hi: 0.0556905847042799, alpha: 0.09974326419572536}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.14613833278417587, theta_hi: 0.3750828802585602, alpha: 0.09734546755244018}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.8512312173843384, theta_hi: 4.71852970123291, alpha: 0.09184045837073866}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.019759172573685646, theta_hi: 0.024645679630339146, alpha: 0.12236924219487011}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.006139108911156654, theta_hi: 0.009915684349834919, alpha: 0.11677079534449554}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0031336150132119656, theta_hi: 0.005246142391115427, alpha: 0.11770467982126603}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.20372304320335388, theta_hi: 0.2702680379152298, alpha: 0.11233728250052027}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 27.965840339660645, theta_hi: 105.49750518798828, alpha: 0.1111129205802879}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -0.002768640755675733, theta_hi: 6.513610344427434e-07, alpha: 0.10534349117490559}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.7115973234176636, theta_hi: 0.8079723119735718, alpha: 0.0937870169305102}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.8812947571277618, theta_hi: 0.9619085788726807, alpha: 0.11957283243108438}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.13687150925397873, theta_hi: 0.26815642416477203, alpha: 0.11868330361303994}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.005494941724464297, theta_hi: 0.020142558962106705, alpha: 0.1131463334751659}
+        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.04916184023022652, theta_hi: 0.05557832308113575, alpha: 0.11069448232464399}
+        - {feature: 79, name: B4_std_diff_cut_4.2, kind: interval, polarity: 1, theta_lo: 0.10109401121735573, theta_hi: 0.2353334054350853, alpha: 0.10885914349237859}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 23.64185333251953, theta_hi: 43.73525619506836, alpha: 0.09720910582726014}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.0056049281265586615, theta_hi: 0.0244004987180233, alpha: 0.09363141721015193}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.19331514835357666, theta_hi: 0.19823139160871506, alpha: 0.11024759808328899}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: interval, polarity: 1, theta_lo: 0.25113777816295624, theta_hi: 0.27242256700992584, alpha: 0.11351665793731888}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 14.967987537384033, theta_hi: 17.98351287841797, alpha: 0.11243525959419759}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.22047996520996, theta_hi: 22.965839385986328, alpha: 0.11292566349729623}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4299824386835098, theta_hi: 2.1604738235473633, alpha: 0.1067647812911725}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.03552567586302757, theta_hi: 0.055379679426550865, alpha: 0.10188320838025888}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.02160080522298813, theta_hi: 0.03160739503800869, alpha: 0.10563313566528554}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.006420443532988429, theta_hi: 0.02126830443739891, alpha: 0.0967671315365934}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.04189944081008434, theta_hi: 0.14245809614658356, alpha: 0.09614675327351085}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.008203158620744944, theta_hi: 0.08744330331683159, alpha: 0.11235172052426787}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.03755626827478409, theta_hi: 0.05896464176476002, alpha: 0.11084738099639346}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.05136335268616676, theta_hi: 0.0856027603149414, alpha: 0.09963847267292786}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.03321322798728943, theta_hi: 0.04551986977458, alpha: 0.10567607470928606}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 18.583364486694336, theta_hi: 57.13935470581055, alpha: 0.10682486830168982}
+        - {feature: 43, name: B3_mean_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.06760600954294205, theta_hi: 0.22879144549369812, alpha: 0.10320840453936529}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.19722222536802292, theta_hi: 0.8527777791023254, alpha: 0.10651717702937882}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.007495953002944589, theta_hi: 0.011703585274517536, alpha: 0.10411654300568408}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.0156340841203928, theta_hi: 0.04045279137790203, alpha: 0.10435972202091753}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.11045035347342491, theta_hi: 0.3369184583425522, alpha: 0.09085198682092104}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: 1, theta_lo: 0.14553310722112656, theta_hi: 0.2503420561552048, alpha: 0.09536603627565977}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.12014170363545418, theta_hi: 0.21368960291147232, alpha: 0.10281939726900251}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.002771613304503262, theta_hi: 0.006930732633918524, alpha: 0.10050276328381856}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: 1, theta_lo: 0.006671148585155606, theta_hi: 0.014810963068157434, alpha: 0.1001659502566128}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.38491541147232056, theta_hi: 0.42076238989830017, alpha: 0.11771790217793118}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.22304176539182663, theta_hi: 0.3247503787279129, alpha: 0.11638085570404702}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: -1, theta_lo: 0.015014920849353075, theta_hi: 0.01855145487934351, alpha: 0.10955587885944361}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: 1, theta_lo: 0.023220098577439785, theta_hi: 0.05199846811592579, alpha: 0.10414486091151431}
+        - {feature: 98, name: B4_std_diff_cut_7.05, kind: interval, polarity: 1, theta_lo: 0.34646712243556976, theta_hi: 0.4979197829961777, alpha: 0.09479896666524885}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.010087565518915653, theta_hi: 0.014221012126654387, alpha: 0.09258756287332998}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1754794791340828, theta_hi: 5.244009256362915, alpha: 0.09901955836516281}
+        - {feature: 94, name: B4_std_diff_cut_6.45, kind: interval, polarity: -1, theta_lo: 0.3734058737754822, theta_hi: 0.46733397245407104, alpha: 0.11109649635503827}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.02437175903469324, theta_hi: 0.17873897403478622, alpha: 0.08787734653473406}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.009782678447663784, theta_hi: 0.030236948281526566, alpha: 0.09054577643361937}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 4.187852144241333, theta_hi: 8.39460563659668, alpha: 0.08862789716154025}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -1.6682953238487244, theta_hi: 6.429185390472412, alpha: 0.1092602912393619}
+        - {feature: 146, name: B7_gaps_per_beam_thr_6.45, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.008379888022318482, alpha: 0.09760543317661767}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0006577347521670163, theta_hi: 0.004149767803028226, alpha: 0.10623842345680673}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.008553571067750454, theta_hi: 0.018363360315561295, alpha: 0.08367361782540883}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.8738327026367188, theta_hi: 2.4896187782287598, alpha: 0.08903936021292162}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.4745277613401413, theta_hi: 0.7115973234176636, alpha: 0.0965888790408777}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.005235690623521805, theta_hi: 0.010290995705872774, alpha: 0.09919405591224283}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.013569097500294447, theta_hi: 0.021216058172285557, alpha: 0.10013156569756837}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.012008532881736755, theta_hi: 0.015473262872546911, alpha: 0.08518642193006887}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.04119092784821987, theta_hi: 0.06635462120175362, alpha: 0.10451403541431474}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.06437425687909126, theta_hi: 0.0704154409468174, alpha: 0.09732433300880247}
+        - {feature: 35, name: B3_mean_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.06721008196473122, theta_hi: 0.07868253439664841, alpha: 0.09774312171490002}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.06697635352611542, theta_hi: 0.07384300976991653, alpha: 0.09401539670728941}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.41034752130508423, theta_hi: 0.644546389579773, alpha: 0.09593819017707006}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.016697963699698448, theta_hi: 0.10112360492348671, alpha: 0.08874103512998546}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.004955994663760066, theta_hi: 0.010093099903315306, alpha: 0.08310226574468765}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.3652943819761276, theta_hi: 1.728590965270996, alpha: 0.08658934014226931}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1754794791340828, theta_hi: 2.383490204811096, alpha: 0.08102936565744051}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5843163728713989, theta_hi: 0.6328649818897247, alpha: 0.10080819618124186}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.02660625334829092, theta_hi: 0.18282127380371094, alpha: 0.09392055738280627}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005668001715093851, theta_hi: 0.007649721344932914, alpha: 0.08847036807102594}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 1.8686834573745728, theta_hi: 3.4707800149917603, alpha: 0.08669385919271358}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.9032121300697327, theta_hi: 2.975766658782959, alpha: 0.08879527625936692}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.03072625771164894, theta_hi: 0.0642458125948906, alpha: 0.08179529315171653}
+        - {feature: 35, name: B3_mean_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.073842354118824, theta_hi: 0.1025662049651146, alpha: 0.09098636688009196}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.11491389945149422, theta_hi: 0.15024442970752716, alpha: 0.09948162364457193}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.02541261725127697, theta_hi: 0.11883692443370819, alpha: 0.09809244902743768}
+        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.01130017964169383, theta_hi: 0.08371738716959953, alpha: 0.09455215444410471}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.03172221593558788, theta_hi: 0.0856027603149414, alpha: 0.08845525205641744}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.1536312848329544, alpha: 0.1011884834543082}
+        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.32916636765003204, theta_hi: 0.38432131707668304, alpha: 0.10841821730378798}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.23693576455116272, theta_hi: 0.5528500974178314, alpha: 0.09130130225165577}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 4.6733057498931885, theta_hi: 19.41800594329834, alpha: 0.0886617842613739}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 1.697344422340393, theta_hi: 6.061264991760254, alpha: 0.09579123587323593}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.0541171096265316, theta_hi: 0.061446331441402435, alpha: 0.10380703177707813}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.006775637390092015, theta_hi: 0.007495953002944589, alpha: 0.10167632285181573}
+        - {feature: 86, name: B4_std_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.17986726015806198, theta_hi: 0.27147376537323, alpha: 0.09993876238163264}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.19722222536802292, theta_hi: 0.7583333551883698, alpha: 0.08984470502249806}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.0035155750811100006, theta_hi: 0.007907256949692965, alpha: 0.08389890178471504}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.2938224971294403, theta_hi: 0.3188427537679672, alpha: 0.10031260491132024}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.021718908101320267, theta_hi: 0.10503415018320084, alpha: 0.09758178757381959}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.031201385892927647, theta_hi: 0.11491389945149422, alpha: 0.08763003382482154}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 11.118213653564453, theta_hi: 14.967987537384033, alpha: 0.08183665327715293}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 1.127945601940155, theta_hi: 2.4514055252075195, alpha: 0.09604574452156199}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 1.8686834573745728, theta_hi: 3.143342137336731, alpha: 0.09509638276925049}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.0035810659173876047, theta_hi: 0.060714321210980415, alpha: 0.08037962085574654}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.41034752130508423, theta_hi: 0.9119895398616791, alpha: 0.07829636583279918}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 0.00023073539341567084, theta_hi: 0.01576290838420391, alpha: 0.08530453621375261}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.18715083599090576, alpha: 0.09295581472776573}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.19127144664525986, theta_hi: 0.9303877353668213, alpha: 0.11125182223391125}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0088652977719903, theta_hi: 0.03751675970852375, alpha: 0.08779018926368827}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.09913549944758415, theta_hi: 0.1989547312259674, alpha: 0.0838904270256219}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: 1.8490691218175925e-05, theta_hi: 0.06380993872880936, alpha: 0.08115733867012626}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0031336150132119656, theta_hi: 0.0068551108706742525, alpha: 0.08879233200061062}
+        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.013966480735689402, alpha: 0.0881217440513406}
+        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: -1, theta_lo: 0.09728149697184563, theta_hi: 0.22127962112426758, alpha: 0.08168028743366795}
+        - {feature: 87, name: B4_std_diff_cut_5.4, kind: interval, polarity: 1, theta_lo: 0.3899693936109543, theta_hi: 0.5000091344118118, alpha: 0.09059105684665719}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.315314382314682, theta_hi: 0.4017445594072342, alpha: 0.0920277533554763}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.22304176539182663, theta_hi: 0.4946552962064743, alpha: 0.08763031671331335}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.12738756835460663, theta_hi: 0.17560940235853195, alpha: 0.09055364645437294}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 0.7711856365203857, theta_hi: 1.0670545101165771, alpha: 0.09383019896235592}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.03516353853046894, theta_hi: 0.07214062660932541, alpha: 0.08279187827577994}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0034224420087412, theta_hi: 0.04089658334851265, alpha: 0.09453947636062479}
+        - {feature: 28, name: B3_mean_diff_cut_4.05, kind: interval, polarity: 1, theta_lo: 0.052402352914214134, theta_hi: 0.05951261892914772, alpha: 0.10678870348390096}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.040243061259388924, theta_hi: 0.06761913374066353, alpha: 0.09135813170775767}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.0814208984375, theta_hi: 0.16346165537834167, alpha: 0.09383926056234325}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 3.979743242263794, theta_hi: 8.503232479095459, alpha: 0.08834631319124928}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: 1, theta_lo: 0.2328106313943863, theta_hi: 0.27144597470760345, alpha: 0.10664351262383627}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08447642996907234, theta_hi: 0.10261708870530128, alpha: 0.08556352092384359}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.007762901252135634, theta_hi: 0.024270188994705677, alpha: 0.09227452580248367}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.008955618366599083, theta_hi: 0.00939188338816166, alpha: 0.09340395878398874}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.008013321086764336, theta_hi: 0.027621996589004993, alpha: 0.09934229900747828}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 1.7127869725227356, theta_hi: 5.39159369468689, alpha: 0.0902929358288629}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.538023591041565, theta_hi: 4.343095541000366, alpha: 0.08481254482181023}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: -1, theta_lo: 0.46596425771713257, theta_hi: 1.1896076202392578, alpha: 0.09228924095667027}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.21614474803209305, theta_hi: 0.348866730928421, alpha: 0.08640996197111325}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.1664552241563797, theta_hi: 0.514695018529892, alpha: 0.09083905668486693}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.24374736845493317, theta_hi: 0.6751464903354645, alpha: 0.09306053931018597}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 0.0002810146106639877, theta_hi: 0.01704327668994665, alpha: 0.07912377228658704}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: 1, theta_lo: 0.003915563225746155, theta_hi: 0.07921508699655533, alpha: 0.09524320711230207}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.6505550146102905, theta_hi: 0.8043259382247925, alpha: 0.08098075903388169}
+        - {feature: 117, name: B7_gaps_per_beam_thr_2.1, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.03072625771164894, alpha: 0.08698005406083757}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.06434378400444984, theta_hi: 0.31069687008857727, alpha: 0.09340070489717821}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 1.2546170949935913, theta_hi: 1.8642568588256836, alpha: 0.0860929157188036}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.15888704359531403, theta_hi: 0.4529492259025574, alpha: 0.07515761014938523}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.06652101501822472, theta_hi: 0.08040383085608482, alpha: 0.10073717245157719}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.00036991348315496, theta_hi: 0.0010944423265755177, alpha: 0.1000493839651049}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.4126836508512497, theta_hi: 0.5447502136230469, alpha: 0.08371388466415015}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.009002013597637415, theta_hi: 0.01541793905198574, alpha: 0.08108904450445432}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.13687150925397873, theta_hi: 0.26815642416477203, alpha: 0.08724061528618682}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.004121772944927216, theta_hi: 0.01822696067392826, alpha: 0.09369767186619939}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.01588624343276024, theta_hi: 0.03160158358514309, alpha: 0.0773983752408898}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.005398384761065245, theta_hi: 0.01558895967900753, alpha: 0.07795693779891762}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 6.281722545623779, theta_hi: 17.98351287841797, alpha: 0.08254212420704192}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.018176023848354816, theta_hi: 0.046147070825099945, alpha: 0.07644326177348998}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.016448895446956158, theta_hi: 0.02875589393079281, alpha: 0.0868024177369009}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: 1, theta_lo: 0.007596390787512064, theta_hi: 0.03711039386689663, alpha: 0.0752979749838166}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.0381354093551636, theta_hi: 3.2336928844451904, alpha: 0.08306504374199715}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4413594603538513, theta_hi: 2.09244441986084, alpha: 0.08014339030638466}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.04748603329062462, theta_hi: 0.12569832801818848, alpha: 0.08051566554582712}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.09217876940965652, theta_hi: 0.26815642416477203, alpha: 0.08422183289213042}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.015253192745149136, theta_hi: 0.08161918446421623, alpha: 0.09256414660139242}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 2.4918668270111084, theta_hi: 3.0502723455429077, alpha: 0.10125259569237309}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1754794791340828, theta_hi: 2.6857569217681885, alpha: 0.08689563803970889}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.034530360251665115, theta_hi: 0.0977289155125618, alpha: 0.09951630878990182}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003675788873806596, theta_hi: 0.009441290516406298, alpha: 0.08670310273087171}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.00217497069388628, theta_hi: 0.003608489641919732, alpha: 0.0864289142124907}
+        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.38432131707668304, theta_hi: 0.4276033639907837, alpha: 0.08282866209086576}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.01281693484634161, theta_hi: 0.015212595462799072, alpha: 0.09082112749715261}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.007174808764830232, theta_hi: 0.009118727408349514, alpha: 0.08493008115896154}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.06791921705007553, theta_hi: 0.2063768208026886, alpha: 0.09512320361788906}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022000224562361836, theta_hi: 0.005246142391115427, alpha: 0.08547532424096037}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.024645679630339146, theta_hi: 0.06708422303199768, alpha: 0.07781140306534412}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.06344063952565193, theta_hi: 0.10503415018320084, alpha: 0.0913493130750324}
+        - {feature: 65, name: B4_std_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.11622852832078934, theta_hi: 0.13209819048643112, alpha: 0.08582385037932651}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 4.343095541000366, theta_hi: 8.503232479095459, alpha: 0.08594183816490315}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.007693315157666802, theta_hi: 0.0102988351136446, alpha: 0.08770433210450605}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.26460349559783936, theta_hi: 0.42275556921958923, alpha: 0.08876522642497903}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.016697963699698448, theta_hi: 0.6321081221103668, alpha: 0.08470560865470475}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.010741594713181257, theta_hi: 0.3190249800682068, alpha: 0.07799876524214953}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.07805053889751434, theta_hi: 0.13244694471359253, alpha: 0.07689912621336684}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.01909797638654709, theta_hi: 0.03879823721945286, alpha: 0.0789777736574285}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0037293011555448174, theta_hi: 0.008152567315846682, alpha: 0.08549710648340919}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: -1, theta_lo: 0.0010296770487912, theta_hi: 0.011817334219813347, alpha: 0.08203327559649684}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 30.110620498657227, theta_hi: 105.49750518798828, alpha: 0.07927149206842529}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.373326912522316, theta_hi: 0.5352246463298798, alpha: 0.07506063420135485}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: 1, theta_lo: 33.875633239746094, theta_hi: 107.3386344909668, alpha: 0.07730724161424675}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.050876328721642494, theta_hi: 0.14550919085741043, alpha: 0.0903976847773761}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 15.866991519927979, theta_hi: 61.19842338562012, alpha: 0.08552951198498111}
+        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.0698661245405674, theta_hi: 0.2390475794672966, alpha: 0.08518131981908407}
+        - {feature: 95, name: B4_std_diff_cut_6.6, kind: interval, polarity: 1, theta_lo: 0.3228742927312851, theta_hi: 0.5400978624820709, alpha: 0.08865554888677496}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.07784543558955193, theta_hi: 0.09840737283229828, alpha: 0.09088253632712114}
+        - {feature: 81, name: B4_std_diff_cut_4.5, kind: interval, polarity: 1, theta_lo: 0.22566534578800201, theta_hi: 0.33573679625988007, alpha: 0.08813698481196883}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.1625165492296219, theta_hi: 0.20372304320335388, alpha: 0.07597074514341412}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1463085636496544, theta_hi: 0.19331514835357666, alpha: 0.08002453565368979}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.13754844665527344, theta_hi: 0.17678014934062958, alpha: 0.07866845323127616}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.16956780850887299, theta_hi: 0.28978005051612854, alpha: 0.07522130982645585}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.1320263743400574, theta_hi: 2.3605822324752808, alpha: 0.07956201063902886}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.976948082447052, theta_hi: 0.9802796840667725, alpha: 0.07867825037997772}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.6448861658573151, theta_hi: 0.8109559714794159, alpha: 0.09885952478977877}
+        - {feature: 79, name: B4_std_diff_cut_4.2, kind: interval, polarity: 1, theta_lo: 0.10109401121735573, theta_hi: 0.3490564525127411, alpha: 0.08749704522863598}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.23661485314369202, theta_hi: 0.6088133752346039, alpha: 0.0859245746404983}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.034698035567998886, theta_hi: 0.041568195447325706, alpha: 0.08342959099412964}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.03321322798728943, theta_hi: 0.04214409179985523, alpha: 0.0871929744446479}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.003961702110245824, theta_hi: 0.005642975913360715, alpha: 0.08614759720008407}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.3652943819761276, theta_hi: 1.728590965270996, alpha: 0.0775696812266691}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1754794791340828, theta_hi: 2.8656455278396606, alpha: 0.0762646599588442}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0017270016251131892, theta_hi: 0.004015300888568163, alpha: 0.0997899923807229}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.4222271740436554, theta_hi: 0.5037451982498169, alpha: 0.07796246031296007}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.039215087890625, theta_hi: 0.04726558364927769, alpha: 0.08743296104790652}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: 1, theta_lo: 0.04531189426779747, theta_hi: 0.04964805953204632, alpha: 0.08106754670179747}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.08161613345146179, theta_hi: 0.10283368453383446, alpha: 0.09689405893036122}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.005270854104310274, theta_hi: 0.016416761092841625, alpha: 0.07617330637119372}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.02246592380106449, theta_hi: 0.0431278795003891, alpha: 0.07527567102625295}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.017096214927732944, theta_hi: 0.032363682985305786, alpha: 0.08096827570064068}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.008851875551044941, theta_hi: 0.021631713025271893, alpha: 0.07569341709515898}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.008013321086764336, theta_hi: 0.02160080522298813, alpha: 0.08911442615476342}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.010794599540531635, theta_hi: 0.021787521429359913, alpha: 0.09125954950955396}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.034530360251665115, theta_hi: 0.12436329945921898, alpha: 0.07631918857850298}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.033778995275497437, theta_hi: 0.055726924911141396, alpha: 0.08105881695067968}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005668001715093851, theta_hi: 0.00939188338816166, alpha: 0.083460179668836}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.605681538581848, theta_hi: 3.4707800149917603, alpha: 0.083612745689978}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 11.696738719940186, theta_hi: 24.329487800598145, alpha: 0.08295075802769161}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 9.589503765106201, theta_hi: 19.671311378479004, alpha: 0.07542331654179726}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.7691702842712402, theta_hi: 5.055207014083862, alpha: 0.0815421244890325}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.3247503787279129, theta_hi: 0.6949236989021301, alpha: 0.09204398656980674}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.40819452702999115, theta_hi: 0.7354424595832825, alpha: 0.08185584704399282}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 1.7127869725227356, theta_hi: 3.940902352333069, alpha: 0.07235173226015777}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.011729038320481777, theta_hi: 0.06299875676631927, alpha: 0.07413541382226263}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.3027777820825577, theta_hi: 0.6416666805744171, alpha: 0.08455233780124587}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.6694444417953491, theta_hi: 0.8305555582046509, alpha: 0.08006464890124264}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0053798723965883255, theta_hi: 0.009441290516406298, alpha: 0.07795770544212174}
+        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: -1, theta_lo: 0.03671802952885628, theta_hi: 0.10416875407099724, alpha: 0.08060032974225567}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.13687150925397873, alpha: 0.09495759669947322}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.18172454088926315, theta_hi: 0.31852641701698303, alpha: 0.08867583892847777}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: -1, theta_lo: 0.0046342224813997746, theta_hi: 0.008335261605679989, alpha: 0.09317378962854171}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0034224420087412, theta_hi: 0.01435660757124424, alpha: 0.07609484745476605}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.011815730016678572, theta_hi: 0.04089658334851265, alpha: 0.08409963789169059}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.01955307275056839, theta_hi: 0.053072625771164894, alpha: 0.0752943600751073}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: 1, theta_lo: 33.875633239746094, theta_hi: 92.93988418579102, alpha: 0.07615891432610182}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 0.0002810146106639877, theta_hi: 0.08578820899128914, alpha: 0.08154912060826505}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.021532922983169556, theta_hi: 0.06753278523683548, alpha: 0.07765742203263586}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003826683619990945, theta_hi: 0.009441290516406298, alpha: 0.07737523749908078}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0012727390858344734, theta_hi: 0.003326290287077427, alpha: 0.07834674908991307}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.23094599694013596, theta_hi: 0.2519741505384445, alpha: 0.08905923486383195}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.21368960291147232, theta_hi: 0.23158684372901917, alpha: 0.09142634837349974}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.15802869200706482, theta_hi: 0.1672796905040741, alpha: 0.09077148268190728}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 0.00023073539341567084, theta_hi: 0.001202052109874785, alpha: 0.08256620752757636}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.01846564095467329, theta_hi: 0.020142558962106705, alpha: 0.08823552537911013}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.26460349559783936, theta_hi: 0.8812947571277618, alpha: 0.08839134384478099}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.3070764541625977, theta_hi: 3.5616973638534546, alpha: 0.09332679723320696}
+        - {feature: 78, name: B4_std_diff_cut_4.05, kind: interval, polarity: 1, theta_lo: 0.25872519612312317, theta_hi: 0.275398850440979, alpha: 0.09077614432292203}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.01776095572859049, theta_hi: 0.019481324590742588, alpha: 0.08643318530383651}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.007435338804498315, theta_hi: 0.023917915299534798, alpha: 0.07911297163318108}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0034224420087412, theta_hi: 0.021061792969703674, alpha: 0.07473195055815106}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9713009595870972, theta_hi: 0.9758533537387848, alpha: 0.07763448549103431}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.8305555582046509, theta_hi: 0.9805555641651154, alpha: 0.07695396822425994}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.037830257788300514, theta_hi: 0.11791421845555305, alpha: 0.07942247068823287}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.18715083599090576, alpha: 0.08605779681623402}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: 1, theta_lo: 0.06408023834228516, theta_hi: 0.07582349330186844, alpha: 0.09180757445649827}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08744330331683159, theta_hi: 0.11244086176156998, alpha: 0.08136995470482827}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.013214768376201391, theta_hi: 0.0222061388194561, alpha: 0.08118351689284406}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0011152125080116093, theta_hi: 0.004341166233643889, alpha: 0.07460347003145341}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.030203867703676224, theta_hi: 0.07767951115965843, alpha: 0.07540194332272761}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0016519649652764201, theta_hi: 0.006128920009359717, alpha: 0.07577096088923392}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.010483737103641033, theta_hi: 0.038204049691557884, alpha: 0.07645049246034329}
+        - {feature: 42, name: B3_mean_diff_cut_6.15, kind: interval, polarity: -1, theta_lo: 0.09895803406834602, theta_hi: 0.22455986589193344, alpha: 0.08227775418346082}
+        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.396130234003067, theta_hi: 0.5381978750228882, alpha: 0.0816520158470595}
+        - {feature: 98, name: B4_std_diff_cut_7.05, kind: interval, polarity: -1, theta_lo: 0.3841765820980072, theta_hi: 0.5147014558315277, alpha: 0.07962986513801293}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.035620780661702156, theta_hi: 0.09120835363864899, alpha: 0.07448678394089288}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: interval, polarity: 1, theta_lo: 0.09439730644226074, theta_hi: 0.27242256700992584, alpha: 0.07325857919740912}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.12131670117378235, theta_hi: 0.2242802008986473, alpha: 0.07508949488534454}
+        - {feature: 85, name: B4_std_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.22878620773553848, theta_hi: 0.41045086085796356, alpha: 0.07554421585173665}
+        - {feature: 121, name: B7_gaps_per_beam_thr_2.7, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.03631285019218922, alpha: 0.07975305304001355}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.013527445960789919, theta_hi: 0.09503596648573875, alpha: 0.07703867144398518}
+        - {feature: 26, name: B3_mean_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.045213863253593445, theta_hi: 0.07601220905780792, alpha: 0.0735374916597469}
+        - {feature: 49, name: B3_mean_diff_cut_7.2, kind: interval, polarity: 1, theta_lo: 0.08876106515526772, theta_hi: 0.17183243483304977, alpha: 0.0774191249617796}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.017883706837892532, theta_hi: 0.05808786861598492, alpha: 0.07499207366285252}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.020548665896058083, theta_hi: 0.03070035297423601, alpha: 0.07494809216321094}
+        - {feature: 87, name: B4_std_diff_cut_5.4, kind: interval, polarity: -1, theta_lo: 0.29172779619693756, theta_hi: 0.39197227358818054, alpha: 0.07659423932149526}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.3348616808652878, theta_hi: 0.46596425771713257, alpha: 0.08315826552264392}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.02132998686283827, theta_hi: 0.026744188740849495, alpha: 0.08021718419516788}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.020171399228274822, theta_hi: 0.1327129304409027, alpha: 0.07323085052732049}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.11617249250411987, theta_hi: 0.15364252775907516, alpha: 0.07454678405288939}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.17421485483646393, theta_hi: 0.20371852070093155, alpha: 0.0736400733140587}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.0030488510383293033, theta_hi: 0.008182038553059101, alpha: 0.07927843961608215}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.08012362942099571, theta_hi: 0.14832784235477448, alpha: 0.0729721738118673}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.605681538581848, theta_hi: 3.2604432106018066, alpha: 0.07857905052131829}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03520234487950802, theta_hi: 0.21368960291147232, alpha: 0.07652719572645598}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.059376077726483345, theta_hi: 0.09847104176878929, alpha: 0.08732537436412605}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0012727390858344734, theta_hi: 0.0033077773405238986, alpha: 0.07065099792769018}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0011152125080116093, theta_hi: 0.004341166233643889, alpha: 0.07313574232093614}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.007173721445724368, theta_hi: 0.023035175167024136, alpha: 0.06787384085189198}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.08090720698237419, theta_hi: 0.2082509547472, alpha: 0.07727626095720852}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 19.4423189163208, theta_hi: 57.78224182128906, alpha: 0.07966820054239883}
+        - {feature: 43, name: B3_mean_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.0600033700466156, theta_hi: 0.22879144549369812, alpha: 0.07675658578207431}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.035620780661702156, theta_hi: 0.06931759044528008, alpha: 0.08976807536472886}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.1745140105485916, theta_hi: 0.3813994824886322, alpha: 0.07707566020836705}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.10183297097682953, theta_hi: 0.22773756086826324, alpha: 0.08742645451882307}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.3027777820825577, theta_hi: 0.6416666805744171, alpha: 0.06999710509606231}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.10335195437073708, alpha: 0.07551068418722302}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 4.6733057498931885, theta_hi: 17.98351287841797, alpha: 0.08697295950196883}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.68861323595047, theta_hi: 4.343095541000366, alpha: 0.08265330748872567}
+        - {feature: 43, name: B3_mean_diff_cut_6.3, kind: interval, polarity: 1, theta_lo: 0.018254723399877548, theta_hi: 0.06760600954294205, alpha: 0.08529887176823228}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.5988733768463135, theta_hi: 0.7694146931171417, alpha: 0.08383683453238681}
+        - {feature: 35, name: B3_mean_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.073842354118824, theta_hi: 0.1025662049651146, alpha: 0.0775228763531681}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.009456310421228409, theta_hi: 0.023643627762794495, alpha: 0.07513318769843617}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.004955994663760066, theta_hi: 0.010068196337670088, alpha: 0.06984384507618278}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.003652042243629694, theta_hi: 0.00916947377845645, alpha: 0.07803991463249234}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 1.2546170949935913, theta_hi: 1.7263700366020203, alpha: 0.0709697128847982}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 23.511364936828613, theta_hi: 28.167733192443848, alpha: 0.08618370390180988}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.04527360200881958, theta_hi: 0.07331952080130577, alpha: 0.08373276913647489}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 1.7687358856201172, theta_hi: 7.69232439994812, alpha: 0.07480778856642528}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 0.0005061631673015654, theta_hi: 33.336748123168945, alpha: 0.07474128374233732}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 4.103462515558931e-06, theta_hi: 0.004226624732837081, alpha: 0.07913052106385234}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.5004837512969971, theta_hi: 0.8015303313732147, alpha: 0.07216329545313785}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.14460547268390656, theta_hi: 0.3369184583425522, alpha: 0.07324552042561494}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.1954084634780884, theta_hi: 3.781554102897644, alpha: 0.06883207483494287}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.8056126236915588, theta_hi: 1.6155312061309814, alpha: 0.07113429421966855}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.0865921787917614, alpha: 0.07320228589079802}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003234011819586158, theta_hi: 0.009441290516406298, alpha: 0.07606782543222847}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9680466949939728, theta_hi: 0.9802796840667725, alpha: 0.07103527114958601}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.7115973234176636, theta_hi: 0.8554118871688843, alpha: 0.07005221160102874}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.029452063143253326, theta_hi: 0.3190249800682068, alpha: 0.07623755934910757}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0017691577668301761, theta_hi: 0.0033264121739193797, alpha: 0.0702099128924191}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.1536312848329544, alpha: 0.07101137428930493}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.10503415018320084, theta_hi: 0.11744330823421478, alpha: 0.0861583432176074}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.2503420561552048, theta_hi: 0.29248033463954926, alpha: 0.08857332620862658}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.035620780661702156, theta_hi: 0.10683605447411537, alpha: 0.07675977678906272}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.06056562252342701, theta_hi: 0.19665925949811935, alpha: 0.07863564389467873}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.16786739975214005, theta_hi: 0.39154408872127533, alpha: 0.07133132021604796}
+        - {feature: 86, name: B4_std_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.17986726015806198, theta_hi: 0.36136847734451294, alpha: 0.07139973821646699}
+        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.1684636026620865, theta_hi: 0.4207674711942673, alpha: 0.07575011000750345}
+        - {feature: 42, name: B3_mean_diff_cut_6.15, kind: interval, polarity: -1, theta_lo: 0.10101793706417084, theta_hi: 0.22455986589193344, alpha: 0.07714191266116135}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.0028089010156691074, theta_hi: 0.00793698476627469, alpha: 0.07412338619950534}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.026031282730400562, theta_hi: 0.07304639369249344, alpha: 0.0781601156287001}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.0439332015812397, theta_hi: 0.11883692443370819, alpha: 0.07525955001495083}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.03983949311077595, theta_hi: 0.16650620847940445, alpha: 0.07717003324171563}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.03697947785258293, theta_hi: 0.08642156049609184, alpha: 0.08339930822235918}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9593794643878937, theta_hi: 0.9773208796977997, alpha: 0.08352869006363033}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.886315256357193, theta_hi: 2.3605822324752808, alpha: 0.07165705702995802}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 1.8686834573745728, theta_hi: 2.480190396308899, alpha: 0.06787700254953552}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -1.3557913899421692, theta_hi: 0.2828235775232315, alpha: 0.07426137541208522}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.2750644087791443, theta_hi: 5.426131248474121, alpha: 0.07012592279306727}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1754794791340828, theta_hi: 1.0578583478927612, alpha: 0.06992967353883466}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.34145571291446686, theta_hi: 0.5917405486106873, alpha: 0.06858177270161507}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.1041308268904686, theta_hi: 0.14728841930627823, alpha: 0.0866671258635933}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.1153586506843567, theta_hi: 1.177574872970581, alpha: 0.07722060511568146}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.975766658782959, theta_hi: 3.2604432106018066, alpha: 0.09056711457057018}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.02786797471344471, theta_hi: 0.03980187140405178, alpha: 0.07822954676297134}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -1.0553932189941406, theta_hi: -0.5176571011543274, alpha: 0.07967499475994846}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4413594603538513, theta_hi: 0.9519499838352203, alpha: 0.07494329196669496}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 4.343095541000366, theta_hi: 8.216712951660156, alpha: 0.07449506851888817}
+        - {feature: 65, name: B4_std_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.09926986321806908, theta_hi: 0.11044533550739288, alpha: 0.08888573901833319}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.03070035297423601, theta_hi: 0.03190651163458824, alpha: 0.08262298264258267}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.013353847432881594, theta_hi: 0.04910811595618725, alpha: 0.08522218146449505}
+        - {feature: 64, name: B4_std_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.11491389945149422, theta_hi: 0.12435759231448174, alpha: 0.07772737345398562}
+        - {feature: 97, name: B4_std_diff_cut_6.9, kind: interval, polarity: 1, theta_lo: 0.2768896669149399, theta_hi: 0.3151834309101105, alpha: 0.0806044948657505}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0015491459635086358, theta_hi: 0.003915563225746155, alpha: 0.08159295489503719}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 1.3671644926071167, theta_hi: 2.4389086961746216, alpha: 0.07349785143413888}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 18.583364486694336, theta_hi: 61.19842338562012, alpha: 0.0760073239062374}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08033094555139542, theta_hi: 0.19743316620588303, alpha: 0.07458786613791313}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: 1, theta_lo: 0.03631285019218922, theta_hi: 0.06983240321278572, alpha: 0.06905059991046016}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.6027777791023254, theta_hi: 0.8972222208976746, alpha: 0.0659453040595378}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.009462869726121426, theta_hi: 0.027293119579553604, alpha: 0.07398466230497004}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.008182038553059101, theta_hi: 0.02471374347805977, alpha: 0.06910166062073332}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.19722222536802292, theta_hi: 0.6416666805744171, alpha: 0.06989918518189552}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.2027479186654091, theta_hi: 0.23239672929048538, alpha: 0.07016319494685011}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.0541171096265316, theta_hi: 0.06278996542096138, alpha: 0.07848434453792073}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: -1, theta_lo: 0.015014920849353075, theta_hi: 0.019254679791629314, alpha: 0.08149072673318053}
+        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.4003421813249588, theta_hi: 0.4528242200613022, alpha: 0.07071186879205636}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.3210700899362564, theta_hi: 0.39938485622406006, alpha: 0.07929279200209068}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.00015103037731023505, theta_hi: 0.004341166233643889, alpha: 0.06980257827097791}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.006420443532988429, theta_hi: 0.01902186870574951, alpha: 0.07255178782718052}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.03212226927280426, theta_hi: 0.1672796905040741, alpha: 0.07129256058437744}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.27242256700992584, theta_hi: 0.40771354734897614, alpha: 0.07507342495728729}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.035620780661702156, theta_hi: 0.08275678753852844, alpha: 0.07015552045778095}
+        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.04916184023022652, theta_hi: 0.09088962897658348, alpha: 0.07528398794452257}
+        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: 1, theta_lo: 0.10725366324186325, theta_hi: 0.39321084320545197, alpha: 0.07771737360578082}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: 1, theta_lo: 0.049399396404623985, theta_hi: 0.052135271951556206, alpha: 0.0875422946603954}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 5.6158435344696045, theta_hi: 10.039240837097168, alpha: 0.08761825788984665}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 3.008312702178955, theta_hi: 3.979743242263794, alpha: 0.08125310684630921}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 1.7263700366020203, theta_hi: 2.139859199523926, alpha: 0.08730104492138543}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 11.118213653564453, theta_hi: 24.329487800598145, alpha: 0.06870323463547719}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 9.589503765106201, theta_hi: 18.028979301452637, alpha: 0.0735338592499818}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 8.614279747009277, theta_hi: 14.967987537384033, alpha: 0.07489974555495144}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.017883706837892532, theta_hi: 0.06652101501822472, alpha: 0.07113472145239984}
+        - {feature: 117, name: B7_gaps_per_beam_thr_2.1, kind: interval, polarity: -1, theta_lo: 0.002793296007439494, theta_hi: 0.03072625771164894, alpha: 0.06671657988363307}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.002793296007439494, theta_hi: 0.18715083599090576, alpha: 0.07971908248074153}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.1598230078816414, theta_hi: 0.348866730928421, alpha: 0.0866472617172846}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.010087565518915653, theta_hi: 0.012860669288784266, alpha: 0.08360425718059697}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.03321322798728943, theta_hi: 0.03635515086352825, alpha: 0.07205816148010072}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 46.59113883972168, theta_hi: 105.49750518798828, alpha: 0.08613146108240115}

@@ -1,0 +1,1114 @@
+# semantic_places place model: a decision list of binary AdaBoost classifiers (Rottmann et al. 2005).
+# Stage k: F(x) = sum alpha h(x) over its stumps; positive when F > 0, else the next stage; the last class
+# in order is the default. threshold: h = +1 if polarity*f < polarity*theta else -1 (Eq. 1);
+# interval: h = polarity if theta_lo < f < theta_hi else -polarity (Eq. 2).
+# P_k = 1/(1+exp(-2(a F + b))); P(c_k|x) = P_k prod_{j<k} (1 - P_j), the last class gets the rest.
+format: semantic_places/place_model
+format_version: 1
+created_by: semantic_places train
+classes: [corridor, doorway, room]
+features:
+  set_id: mozos_bp+siemiatkowska/v1/00b6f645
+  version: 1
+  count: 215
+  names:
+    - B1_mean_diff
+    - B2_std_diff
+    - B3_mean_diff_cut_0.15
+    - B3_mean_diff_cut_0.3
+    - B3_mean_diff_cut_0.45
+    - B3_mean_diff_cut_0.6
+    - B3_mean_diff_cut_0.75
+    - B3_mean_diff_cut_0.9
+    - B3_mean_diff_cut_1.05
+    - B3_mean_diff_cut_1.2
+    - B3_mean_diff_cut_1.35
+    - B3_mean_diff_cut_1.5
+    - B3_mean_diff_cut_1.65
+    - B3_mean_diff_cut_1.8
+    - B3_mean_diff_cut_1.95
+    - B3_mean_diff_cut_2.1
+    - B3_mean_diff_cut_2.25
+    - B3_mean_diff_cut_2.4
+    - B3_mean_diff_cut_2.55
+    - B3_mean_diff_cut_2.7
+    - B3_mean_diff_cut_2.85
+    - B3_mean_diff_cut_3
+    - B3_mean_diff_cut_3.15
+    - B3_mean_diff_cut_3.3
+    - B3_mean_diff_cut_3.45
+    - B3_mean_diff_cut_3.6
+    - B3_mean_diff_cut_3.75
+    - B3_mean_diff_cut_3.9
+    - B3_mean_diff_cut_4.05
+    - B3_mean_diff_cut_4.2
+    - B3_mean_diff_cut_4.35
+    - B3_mean_diff_cut_4.5
+    - B3_mean_diff_cut_4.65
+    - B3_mean_diff_cut_4.8
+    - B3_mean_diff_cut_4.95
+    - B3_mean_diff_cut_5.1
+    - B3_mean_diff_cut_5.25
+    - B3_mean_diff_cut_5.4
+    - B3_mean_diff_cut_5.55
+    - B3_mean_diff_cut_5.7
+    - B3_mean_diff_cut_5.85
+    - B3_mean_diff_cut_6
+    - B3_mean_diff_cut_6.15
+    - B3_mean_diff_cut_6.3
+    - B3_mean_diff_cut_6.45
+    - B3_mean_diff_cut_6.6
+    - B3_mean_diff_cut_6.75
+    - B3_mean_diff_cut_6.9
+    - B3_mean_diff_cut_7.05
+    - B3_mean_diff_cut_7.2
+    - B3_mean_diff_cut_7.35
+    - B3_mean_diff_cut_7.5
+    - B4_std_diff_cut_0.15
+    - B4_std_diff_cut_0.3
+    - B4_std_diff_cut_0.45
+    - B4_std_diff_cut_0.6
+    - B4_std_diff_cut_0.75
+    - B4_std_diff_cut_0.9
+    - B4_std_diff_cut_1.05
+    - B4_std_diff_cut_1.2
+    - B4_std_diff_cut_1.35
+    - B4_std_diff_cut_1.5
+    - B4_std_diff_cut_1.65
+    - B4_std_diff_cut_1.8
+    - B4_std_diff_cut_1.95
+    - B4_std_diff_cut_2.1
+    - B4_std_diff_cut_2.25
+    - B4_std_diff_cut_2.4
+    - B4_std_diff_cut_2.55
+    - B4_std_diff_cut_2.7
+    - B4_std_diff_cut_2.85
+    - B4_std_diff_cut_3
+    - B4_std_diff_cut_3.15
+    - B4_std_diff_cut_3.3
+    - B4_std_diff_cut_3.45
+    - B4_std_diff_cut_3.6
+    - B4_std_diff_cut_3.75
+    - B4_std_diff_cut_3.9
+    - B4_std_diff_cut_4.05
+    - B4_std_diff_cut_4.2
+    - B4_std_diff_cut_4.35
+    - B4_std_diff_cut_4.5
+    - B4_std_diff_cut_4.65
+    - B4_std_diff_cut_4.8
+    - B4_std_diff_cut_4.95
+    - B4_std_diff_cut_5.1
+    - B4_std_diff_cut_5.25
+    - B4_std_diff_cut_5.4
+    - B4_std_diff_cut_5.55
+    - B4_std_diff_cut_5.7
+    - B4_std_diff_cut_5.85
+    - B4_std_diff_cut_6
+    - B4_std_diff_cut_6.15
+    - B4_std_diff_cut_6.3
+    - B4_std_diff_cut_6.45
+    - B4_std_diff_cut_6.6
+    - B4_std_diff_cut_6.75
+    - B4_std_diff_cut_6.9
+    - B4_std_diff_cut_7.05
+    - B4_std_diff_cut_7.2
+    - B4_std_diff_cut_7.35
+    - B4_std_diff_cut_7.5
+    - B5_mean_length
+    - B6_std_length
+    - B7_gaps_per_beam_thr_0.15
+    - B7_gaps_per_beam_thr_0.3
+    - B7_gaps_per_beam_thr_0.45
+    - B7_gaps_per_beam_thr_0.6
+    - B7_gaps_per_beam_thr_0.75
+    - B7_gaps_per_beam_thr_0.9
+    - B7_gaps_per_beam_thr_1.05
+    - B7_gaps_per_beam_thr_1.2
+    - B7_gaps_per_beam_thr_1.35
+    - B7_gaps_per_beam_thr_1.5
+    - B7_gaps_per_beam_thr_1.65
+    - B7_gaps_per_beam_thr_1.8
+    - B7_gaps_per_beam_thr_1.95
+    - B7_gaps_per_beam_thr_2.1
+    - B7_gaps_per_beam_thr_2.25
+    - B7_gaps_per_beam_thr_2.4
+    - B7_gaps_per_beam_thr_2.55
+    - B7_gaps_per_beam_thr_2.7
+    - B7_gaps_per_beam_thr_2.85
+    - B7_gaps_per_beam_thr_3
+    - B7_gaps_per_beam_thr_3.15
+    - B7_gaps_per_beam_thr_3.3
+    - B7_gaps_per_beam_thr_3.45
+    - B7_gaps_per_beam_thr_3.6
+    - B7_gaps_per_beam_thr_3.75
+    - B7_gaps_per_beam_thr_3.9
+    - B7_gaps_per_beam_thr_4.05
+    - B7_gaps_per_beam_thr_4.2
+    - B7_gaps_per_beam_thr_4.35
+    - B7_gaps_per_beam_thr_4.5
+    - B7_gaps_per_beam_thr_4.65
+    - B7_gaps_per_beam_thr_4.8
+    - B7_gaps_per_beam_thr_4.95
+    - B7_gaps_per_beam_thr_5.1
+    - B7_gaps_per_beam_thr_5.25
+    - B7_gaps_per_beam_thr_5.4
+    - B7_gaps_per_beam_thr_5.55
+    - B7_gaps_per_beam_thr_5.7
+    - B7_gaps_per_beam_thr_5.85
+    - B7_gaps_per_beam_thr_6
+    - B7_gaps_per_beam_thr_6.15
+    - B7_gaps_per_beam_thr_6.3
+    - B7_gaps_per_beam_thr_6.45
+    - B7_gaps_per_beam_thr_6.6
+    - B7_gaps_per_beam_thr_6.75
+    - B7_gaps_per_beam_thr_6.9
+    - B7_gaps_per_beam_thr_7.05
+    - B7_gaps_per_beam_thr_7.2
+    - B7_gaps_per_beam_thr_7.35
+    - B7_gaps_per_beam_thr_7.5
+    - B8_fraction_beams_on_lines
+    - B9_minima_distance
+    - B10_minima_angle
+    - B11_mean_ratio
+    - B12_std_ratio
+    - B13_mean_norm_length
+    - B14_std_norm_length
+    - B15_rel_gaps_per_beam_thr_0.5
+    - B16_kurtosis
+    - X1_max_range_fraction
+    - P1_area
+    - P2_perimeter
+    - P2b_area_over_perimeter
+    - P3_mean_centroid_dist
+    - P4_std_centroid_dist
+    - P5_fourier_n-1
+    - P5_fourier_n+2
+    - P5_fourier_n-2
+    - P5_fourier_n+3
+    - P5_fourier_n-3
+    - P5_fourier_n+4
+    - P5_fourier_n-4
+    - P5_fourier_n+5
+    - P5_fourier_n-5
+    - P5_fourier_n+6
+    - P5_fourier_n-6
+    - P5_fourier_n+7
+    - P5_fourier_n-7
+    - P5_fourier_n+8
+    - P5_fourier_n-8
+    - P5_fourier_n+9
+    - P5_fourier_n-9
+    - P5_fourier_n+10
+    - P5_fourier_n-10
+    - P5_fourier_n+11
+    - P5_fourier_n-11
+    - P5_fourier_n+12
+    - P5_fourier_n-12
+    - P6_ellipse_major_semi_axis
+    - P6b_ellipse_axis_ratio
+    - P7_ellipse_minor_semi_axis
+    - P8_hu1
+    - P8_hu2
+    - P8_hu3
+    - P8_hu4
+    - P8_hu5
+    - P8_hu6
+    - P8_hu7
+    - P9_norm_compactness
+    - P10_norm_eccentricity
+    - P11_form_factor_area_over_circumcircle
+    - P12_circularity
+    - P13_norm_circularity
+    - P14_mean_norm_centroid_dist
+    - P15_std_norm_centroid_dist
+    - S_hough_ok
+    - S_eccentricity
+    - S_eccentricity_conic
+    - S_compactness
+    - S_max_side_length
+    - S_span_ratio
+  config:
+    cut_min: 0.15
+    cut_step: 0.15
+    cut_count: 50
+    gap_min: 0.15
+    gap_step: 0.15
+    gap_count: 50
+    rel_gap_min: 0.5
+    rel_gap_step: 0.1
+    rel_gap_count: 1
+    normalise_counts: 1
+    include_max_range_fraction: 1
+    minima_smoothing: 0.08726646259971647
+    minima_min_separation: 0.17453292519943295
+    fourier_count: 23
+    fourier_samples: 128
+    hough_rho_step: 0.05
+    hough_theta_step: 0.017453292519943295
+    hough_min_votes: 10
+    hough_inlier_distance: 0.05
+    hough_min_points: 10
+    hough_split_gap: 0.5
+    hough_max_beam_gap: 0.05
+    hough_vote_spread: 0.08726646259971647
+    hough_normal_half_window: 0.03490658503988659
+    hough_parallel_angle: 0.17453292519943295
+    hough_corner_max_extension: 1
+    hough_max_lines: 32
+scanner:
+  fov: 6.2831853071795862
+  beams: 360
+  angle_min: -3.1415926535897931
+  max_range: 20
+  range_noise_sigma: 0
+  no_return: inf
+  unknown_is_occupied: true
+  robot_radius: 0.34999999999999998
+training:
+  note: "make models: generate_world seeds 1000-1007, styles loop office_corridor l_shape t_junction cluttered_loop loop office_corridor l_shape"
+  maps: /tmp/tmp.kFwr2EIdUn/world_1000/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1001/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1002/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1003/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1004/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1005/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1006/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1007/map.yaml
+  scans: ""
+  class_map: kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room
+  seed: 1
+  examples: 38500
+  training_examples: 28877
+  validation_examples: 9623
+  order_selection: heuristic
+  weak_classifiers: interval
+  histogram_bins: 0
+  max_rounds: 500
+  clutter_density: 0
+  clutter_size: 0.1,0.6
+  clutter_classes: room
+  clutter_realisations: 1
+  dropout: 0
+  exclude_features: ""
+  validation_accuracy: 0.992102
+decision_list:
+  order: [corridor, room, doorway]
+  stages:
+    - positive: corridor
+      negatives: [room, doorway]
+      calibration: {a: 0.36048189599712227, b: -0.3598193957706403}
+      rounds: 459
+      training_error: 0
+      validation_error: 0.004052790190169386
+      stumps:
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.17332684248685837, theta_hi: 0.7603666186332703, alpha: 1.23106843105769}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.07916666939854622, alpha: 0.8846522435572387}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.086327075958252, theta_hi: 11.277684211730957, alpha: 0.6927921330857745}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 1.4358655214309692, theta_hi: 4.559414625167847, alpha: 0.6253774558289056}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.003035626490600407, theta_hi: 0.00786810927093029, alpha: 0.4896096647527425}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8819444477558136, alpha: 0.5084550912775506}
+        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 22.814687728881836, alpha: 0.515532623348069}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.015277778264135122, theta_hi: 0.10972222313284874, alpha: 0.45940966459036653}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7958333194255829, alpha: 0.45150945936662595}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.27294766902923584, theta_hi: 0.8441640436649323, alpha: 0.4626893311934566}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.8500581979751587, theta_hi: 5.201930284500122, alpha: 0.37891127658096413}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6845726072788239, theta_hi: 1.263891875743866, alpha: 0.36376283765319706}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.09583333507180214, alpha: 0.3460559173568823}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004438510164618492, alpha: 0.38504032344717787}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.9035489559173584, theta_hi: 3.669188141822815, alpha: 0.3167010617536575}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9124999940395355, alpha: 0.32481678512128415}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8936822414398193, theta_hi: 2.8710665702819824, alpha: 0.38005327883341233}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 17.905098915100098, theta_hi: 24.64492893218994, alpha: 0.2889523668749479}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.6013559103012085, theta_hi: 3.4029442071914673, alpha: 0.2682407283953897}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.05821430683136, alpha: 0.26673167465079684}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003098058747127652, theta_hi: 0.008418929297477007, alpha: 0.32383502969125383}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9180555641651154, alpha: 0.3033187215339427}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.6747629046440125, alpha: 0.2670342475322525}
+        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.2794326965536415}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0007586717547383159, theta_hi: 0.0023162205470725894, alpha: 0.24622653461966434}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.11250000074505806, alpha: 0.237593045823585}
+        - {feature: 163, name: X1_max_range_fraction, kind: interval, polarity: 1, theta_lo: 0.009722222574055195, theta_hi: 0.031944445334374905, alpha: 0.24995730750640627}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7180555462837219, alpha: 0.2573982160953076}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.10767070949077606, theta_hi: 0.5598069429397583, alpha: 0.2751024019248911}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.125398635864258, theta_hi: 57.49662208557129, alpha: 0.2474676458707936}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.00010854817446670495, theta_hi: 0.010106611531227827, alpha: 0.2189225153923636}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.16527777910232544, alpha: 0.237226863894322}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.607434272766113, theta_hi: 37.664974212646484, alpha: 0.23312449980229039}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.2189740315079689, theta_hi: 0.5131438970565796, alpha: 0.2140800331326283}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.059981346130371, theta_hi: 6.152799129486084, alpha: 0.19767933321344688}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.10891943424940109, theta_hi: 0.1467164158821106, alpha: 0.1961898201896604}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.06597059965133667, theta_hi: 0.36405421793460846, alpha: 0.22720918087745356}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0733774900436401, theta_hi: 1.7715092301368713, alpha: 0.2063419701568132}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00010337282583350316, theta_hi: 0.03294219262897968, alpha: 0.21576636967003474}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 1.6982241868972778, alpha: 0.21288428529271483}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.059856656938791275, theta_hi: 0.14221762120723724, alpha: 0.26252769598937953}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7766821384429932, theta_hi: 1.1619587540626526, alpha: 0.2237356510537299}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.10891943424940109, theta_hi: 0.16259778290987015, alpha: 0.21020855389305315}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.08750000223517418, alpha: 0.23000323403543135}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.0032872528536245227, alpha: 0.24130446873468342}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.287979319691658, theta_hi: 3.1328660249710083, alpha: 0.22723764877488048}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.793002486228943, theta_hi: 8.503932476043701, alpha: 0.20599851118111243}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8347222208976746, alpha: 0.24235638211739158}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.7062112092971802, alpha: 0.21897448481733334}
+        - {feature: 121, name: B7_gaps_per_beam_thr_2.7, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.02361111156642437, alpha: 0.21699547155893206}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.384117841720581, theta_hi: 10.272385120391846, alpha: 0.19584342159738802}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.06250000186264515, alpha: 0.17031016327937518}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.2871557474136353, theta_hi: 3.3747750520706177, alpha: 0.19615757419200333}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0005164466274436563, theta_hi: 0.0027658777544274926, alpha: 0.18640670280565963}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 0.0012344217975623906, theta_hi: 0.006270202342420816, alpha: 0.1878614952905424}
+        - {feature: 117, name: B7_gaps_per_beam_thr_2.1, kind: threshold, polarity: -1, theta: 0.006944444729015231, alpha: 0.17691629318802848}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: threshold, polarity: 1, theta: 0.01916689146310091, alpha: 0.18465101999479136}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.0012718437355943024, theta_hi: 0.009633314795792103, alpha: 0.18472812073547396}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.610526084899902, theta_hi: 145.36883544921875, alpha: 0.20257206506772077}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7069444358348846, alpha: 0.1900491719517006}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: 1, theta_lo: 0.04305555671453476, theta_hi: 0.08194444701075554, alpha: 0.18141752106429038}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18257980793714523, theta_hi: 0.203526072204113, alpha: 0.19423636041764294}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 3.15389883518219, theta_hi: 3.480971336364746, alpha: 0.18679534065866046}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.01593164261430502, theta_hi: 0.019175169058144093, alpha: 0.17785865984006854}
+        - {feature: 68, name: B4_std_diff_cut_2.55, kind: interval, polarity: 1, theta_lo: 0.09565888345241547, theta_hi: 0.14774705469608307, alpha: 0.17690594290527267}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.011763298884034157, alpha: 0.15923935016541715}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 31.583242416381836, theta_hi: 38.272138595581055, alpha: 0.1666144042583985}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.5515753030776978, theta_hi: 1.1657650470733643, alpha: 0.18374249869735487}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.09583333507180214, alpha: 0.19574252236352896}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.019689341075718403, theta_hi: 0.030486125499010086, alpha: 0.1718348413632883}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.027689381502568722, theta_hi: 0.09709501266479492, alpha: 0.16686756806814923}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.016420084051787853, theta_hi: 0.08727661520242691, alpha: 0.17608050945949533}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: threshold, polarity: 1, theta: 0.004949023947119713, alpha: 0.16226388287234936}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 2.0018045902252197, alpha: 0.1737270547539185}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.006196727743372321, theta_hi: 0.018846692517399788, alpha: 0.18000578479789903}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.021017611026764, theta_hi: 1.7715092301368713, alpha: 0.1842878841246984}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 23.43126106262207, theta_hi: 34.356170654296875, alpha: 0.15622088179482274}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.013641706202179193, theta_hi: 0.10444123670458794, alpha: 0.18093941775570122}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.0902777798473835, alpha: 0.1661376962582266}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 24.020862579345703, theta_hi: 59.403608322143555, alpha: 0.17800840394866252}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.1319444477558136, alpha: 0.16225203472288618}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.003229056717827916, theta_hi: 0.013505714479833841, alpha: 0.17181557620472632}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.0032872528536245227, alpha: 0.15084666852656034}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.836169719696045, theta_hi: 5.823733806610107, alpha: 0.17871012249190604}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.4212141036987305, theta_hi: 14.781405448913574, alpha: 0.14961009775520087}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9486111104488373, alpha: 0.1876807178831851}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.006078529404476285, theta_hi: 0.006895119324326515, alpha: 0.18601327775973434}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 8.722275733947754, theta_hi: 17.767560958862305, alpha: 0.16667099814162362}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08064444363117218, theta_hi: 0.22075650095939636, alpha: 0.1757404886659442}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.0832209587097168, theta_hi: 2.17792809009552, alpha: 0.15617434770070984}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 0.007250083843246102, theta_hi: 0.036068493500351906, alpha: 0.14926476738596914}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 2.1984769105911255, theta_hi: 2.69575572013855, alpha: 0.17412394295903547}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.011848885100334883, theta_hi: 0.02006463799625635, alpha: 0.15458415853159474}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.00034647305437829345, theta_hi: 0.009296983480453491, alpha: 0.1388538825742746}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.14027778059244156, alpha: 0.18255672882692747}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 21.57709503173828, theta_hi: 101.20806884765625, alpha: 0.16581471552716856}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8208333253860474, alpha: 0.20018269949440715}
+        - {feature: 118, name: B7_gaps_per_beam_thr_2.25, kind: threshold, polarity: -1, theta: 0.01805555634200573, alpha: 0.184459960652889}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.021009007468819618, theta_hi: 0.07558364421129227, alpha: 0.15240677067214736}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005237915087491274, theta_hi: 0.007179002743214369, alpha: 0.15197291456834858}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.16029712557792664, theta_hi: 0.2979387938976288, alpha: 0.15106881301648994}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.2075416445732117, theta_hi: 1.8483409881591797, alpha: 0.13895691283361586}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.03721362352371216, theta_hi: 0.06412240490317345, alpha: 0.1474163600104199}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.06331177055835724, theta_hi: 0.084593266248703, alpha: 0.1507256144941259}
+        - {feature: 90, name: B4_std_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.25253407657146454, theta_hi: 0.3403412252664566, alpha: 0.1669344908846517}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0009251916198991239, theta_hi: 0.0075646929908543825, alpha: 0.1478649270176576}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.15372656285762787, theta_hi: 0.246473029255867, alpha: 0.15345981836825032}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: -1, theta_lo: 0.010188033804297447, theta_hi: 0.018791125155985355, alpha: 0.149093981266426}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.00017022123211063445, theta_hi: 0.003104832721874118, alpha: 0.13905527114011487}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.1003354787826538, theta_hi: 1.6643391251564026, alpha: 0.15143530239582137}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006895119324326515, theta_hi: 0.009296983480453491, alpha: 0.16562765522221576}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.006649945862591267, alpha: 0.1455868212621334}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.0902777798473835, alpha: 0.15320815754334188}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 24.020862579345703, theta_hi: 57.49662208557129, alpha: 0.1685529064650087}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0006398886034730822, theta_hi: 0.0013888406101614237, alpha: 0.16647298718354805}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.19660675525665283, theta_hi: 1.0005863308906555, alpha: 0.16425891158253064}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.14951907098293304, theta_hi: 0.9684172868728638, alpha: 0.15417442097497733}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.09583333507180214, alpha: 0.15303366944013375}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 1.5077193438628456e-05, theta_hi: 0.002009372226893902, alpha: 0.1397789537727695}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.9512044489383698, theta_hi: 1.8413223624229431, alpha: 0.14029790191819297}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.009487982839345932, theta_hi: 0.014396174810826778, alpha: 0.14954441024689658}
+        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.015277778264135122, alpha: 0.1516362680874063}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9486111104488373, alpha: 0.17448317829473237}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6441499888896942, theta_hi: 1.1657650470733643, alpha: 0.17537616401609918}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.020477277226746082, theta_hi: 0.03684365190565586, alpha: 0.15079873475527591}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.784722238779068, alpha: 0.1477368957047396}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.181488037109375, theta_hi: 102.29175186157227, alpha: 0.1716484405170789}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.024937033653259277, theta_hi: 0.030106335878372192, alpha: 0.157998102860972}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.12853828817605972, theta_hi: 0.1774834766983986, alpha: 0.17167794807869305}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.036245958879590034, theta_hi: 0.2675585299730301, alpha: 0.1461641372801144}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.1069464422762394, theta_hi: 0.17813117057085037, alpha: 0.16191401864428387}
+        - {feature: 151, name: B7_gaps_per_beam_thr_7.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.006944444729015231, alpha: 0.14589338238529773}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.12916667014360428, alpha: 0.17188947544160554}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 2.0789037942886353, theta_hi: 3.3586617708206177, alpha: 0.15948430647704212}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.10972222313284874, alpha: 0.15029158237154}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.06331177055835724, theta_hi: 0.09313679859042168, alpha: 0.14122007722499128}
+        - {feature: 93, name: B4_std_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.26647037267684937, theta_hi: 0.48052750527858734, alpha: 0.14181323943703217}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 5.367278575897217, theta_hi: 16.628841400146484, alpha: 0.1435591754497252}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8208333253860474, alpha: 0.1523331295385099}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.11048929020762444, theta_hi: 0.26185551285743713, alpha: 0.15210437383240663}
+        - {feature: 68, name: B4_std_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.03276212699711323, theta_hi: 0.09739231690764427, alpha: 0.13960688367433347}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.10774470493197441, theta_hi: 1.6982241868972778, alpha: 0.1400551739146797}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5726363360881805, theta_hi: 0.7318913638591766, alpha: 0.17141389004103527}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.005601746961474419, theta_hi: 0.009750678203999996, alpha: 0.1445263130412277}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.6538770198822021, theta_hi: 2.038325071334839, alpha: 0.1483280066068656}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.8413223624229431, alpha: 0.14682916143878091}
+        - {feature: 37, name: B3_mean_diff_cut_5.4, kind: interval, polarity: 1, theta_lo: 0.039218585938215256, theta_hi: 0.10864279419183731, alpha: 0.13971398081877612}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.287979319691658, theta_hi: 2.522000789642334, alpha: 0.16239312045757784}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.02249875571578741, theta_hi: 0.04978461191058159, alpha: 0.14324020440179086}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.013903654646128416, theta_hi: 0.022696848958730698, alpha: 0.1558054943868478}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.06527778133749962, alpha: 0.1512776097760238}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 32.99348258972168, theta_hi: 40.96747398376465, alpha: 0.15273857532301158}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.009296983480453491, alpha: 0.16716953531993303}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.6272994875907898, theta_hi: 0.9364835917949677, alpha: 0.1674581866138896}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.4212141036987305, theta_hi: 16.628841400146484, alpha: 0.1371649345932628}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0009931307868100703, theta_hi: 0.0016515746829099953, alpha: 0.16321004547192944}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7180555462837219, alpha: 0.13631657717587126}
+        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.06250000186264515, alpha: 0.1592165498355904}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18188690394163132, theta_hi: 0.203526072204113, alpha: 0.14814187878003413}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.008420117199420929, theta_hi: 0.009357421193271875, alpha: 0.15706510380046151}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.2080180644989014, theta_hi: 8.68345308303833, alpha: 0.15492726335732526}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7464190721511841, theta_hi: 1.1653071641921997, alpha: 0.14640309524196504}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.610526084899902, theta_hi: 132.14437866210938, alpha: 0.15484772676472552}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 3.0212879180908203, theta_hi: 4.037248611450195, alpha: 0.1635470356404291}
+        - {feature: 95, name: B4_std_diff_cut_6.6, kind: interval, polarity: 1, theta_lo: 0.32447315752506256, theta_hi: 0.36915571987628937, alpha: 0.15625392727207243}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.02478538267314434, alpha: 0.1526986871348028}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.014066583011299372, theta_hi: 0.03752395696938038, alpha: 0.14082126858961552}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.03317980840802193, theta_hi: 0.051790427416563034, alpha: 0.14228284817832054}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.007667207391932607, theta_hi: 0.012134978082031012, alpha: 0.13147971553420537}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0011049259919673204, theta_hi: 0.0013888406101614237, alpha: 0.14470581947860783}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.0935218520462513, theta_hi: 0.1069464422762394, alpha: 0.14636896660948864}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.5269592106342316, theta_hi: 0.7194578349590302, alpha: 0.1524265586985633}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.079897165298462, theta_hi: 7.282690525054932, alpha: 0.14893514807997033}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004438510164618492, alpha: 0.13767213802298386}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.15416666865348816, alpha: 0.159464301233696}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 2.1664997339248657, theta_hi: 2.934144616127014, alpha: 0.14417841520136296}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.05138888955116272, alpha: 0.1495502900908294}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.093440055847168, theta_hi: 5.2338316440582275, alpha: 0.15126730055012128}
+        - {feature: 26, name: B3_mean_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.03789517842233181, theta_hi: 0.048170508816838264, alpha: 0.15020591897969324}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 10.688971996307373, theta_hi: 14.824642658233643, alpha: 0.13793193856249777}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.400790572166443, theta_hi: 11.665812015533447, alpha: 0.14068328036030875}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -2.8433464649424423e-05, theta_hi: 9.707073786557885e-06, alpha: 0.14214562700290675}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.7290170192718506, alpha: 0.1314419648683721}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8624999821186066, alpha: 0.1691274275417003}
+        - {feature: 34, name: B3_mean_diff_cut_4.95, kind: interval, polarity: -1, theta_lo: 0.028255823999643326, theta_hi: 0.04615750350058079, alpha: 0.15604418806852324}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.008026647847145796, theta_hi: 0.012054010294377804, alpha: 0.15879720289138183}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 7.2176171670435e-05, theta_hi: 0.002221935079433024, alpha: 0.12693462660824423}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.22321376204490662, theta_hi: 0.24635542929172516, alpha: 0.15964217907809392}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.04105912148952484, theta_hi: 0.48139938712120056, alpha: 0.13990619005617355}
+        - {feature: 85, name: B4_std_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.2083383947610855, theta_hi: 0.22781258821487427, alpha: 0.1460667785337203}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.012500000186264515, alpha: 0.15371600384031384}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.8413223624229431, alpha: 0.13607466038174096}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 40.96747398376465, theta_hi: 86.26815795898438, alpha: 0.12943949161137852}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 9.870707035064697, theta_hi: 22.029091835021973, alpha: 0.14975034049494348}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.723881185054779, theta_hi: 1.1043592691421509, alpha: 0.12802016555154005}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.38784927129745483, theta_hi: 0.8153188526630402, alpha: 0.13039865568649348}
+        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.15268718378822785}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.058183565735816956, theta_hi: 0.12650659680366516, alpha: 0.1235173580869476}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -0.8649259507656097, theta_hi: 0.6314274668693542, alpha: 0.15222405488482388}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9347222149372101, alpha: 0.16836049653043156}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0021192431449890137, theta_hi: 0.005364637589082122, alpha: 0.15579064952932223}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.024382954463362694, theta_hi: 0.0354254525154829, alpha: 0.14335788025340618}
+        - {feature: 117, name: B7_gaps_per_beam_thr_2.1, kind: threshold, polarity: -1, theta: 0.006944444729015231, alpha: 0.1204956407012182}
+        - {feature: 130, name: B7_gaps_per_beam_thr_4.05, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.015277778264135122, alpha: 0.14848688764712922}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.028691984713077545, theta_hi: 0.5305536985397339, alpha: 0.12044193206587236}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.56067955493927, theta_hi: 0.8157295882701874, alpha: 0.12337384050680922}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.5330517292022705, theta_hi: 2.5995529890060425, alpha: 0.1282017036828249}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.09583333507180214, alpha: 0.13974109260449707}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004150312626734376, alpha: 0.12625040992493813}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.002457905327901244, theta_hi: 0.004644774133339524, alpha: 0.1462199042554216}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.16738447546958923, theta_hi: 0.308730885386467, alpha: 0.11374977884515226}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.313408374786377, theta_hi: 16.628841400146484, alpha: 0.1323457556671612}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9208333194255829, alpha: 0.14041392335902902}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0009760654647834599, theta_hi: 0.002221935079433024, alpha: 0.15797011504076647}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.793002486228943, theta_hi: 3.489533543586731, alpha: 0.13763453490435115}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.7062112092971802, alpha: 0.1416733759893717}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.734722226858139, alpha: 0.14786627345230935}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.007175219710916281, theta_hi: 0.05573041923344135, alpha: 0.1380600478649603}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0066949904430657625, theta_hi: 0.009931937325745821, alpha: 0.14422782588746316}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.007112713763490319, theta_hi: 0.008141525089740753, alpha: 0.14168198065564683}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.02302726451307535, theta_hi: 0.030136127024888992, alpha: 0.14471959680220578}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1784117892384529, theta_hi: 0.2804802358150482, alpha: 0.13750540092395847}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.01081553054973483, theta_hi: 0.01194508234038949, alpha: 0.14043602500182592}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.050469398498535, theta_hi: 5.218845367431641, alpha: 0.13794348235463075}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 2.9010266065597534, alpha: 0.1196905519620275}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.15694444626569748, alpha: 0.1446623803879195}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 2.0789037942886353, theta_hi: 3.3015482425689697, alpha: 0.15283585796774088}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.3225226402282715, theta_hi: 8.68345308303833, alpha: 0.1255664742011065}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 15.708978176116943, theta_hi: 33.966819763183594, alpha: 0.12008538425367772}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.037380337715149, alpha: 0.13969039278135467}
+        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 55.33514404296875, theta_hi: 82.18062973022461, alpha: 0.12590448246805686}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.007659901399165392, theta_hi: 0.00985387759283185, alpha: 0.13871443594147387}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 17.92788314819336, theta_hi: 32.071794509887695, alpha: 0.11513478126507469}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 1.6539346575737, alpha: 0.14592407267049032}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.04889899864792824, theta_hi: 0.0672098807990551, alpha: 0.13490236911336786}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.006263450952246785, alpha: 0.12553221107187015}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.05795774795114994, theta_hi: 0.14357904344797134, alpha: 0.1396501743022548}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.0018479132559150457, theta_hi: 0.004678516183048487, alpha: 0.14076334680396996}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.103121757507324, theta_hi: 3.045599579811096, alpha: 0.13490147935600513}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 8.5408034324646, theta_hi: 15.86306381225586, alpha: 0.142789388163932}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -9.728187322366466e-08, theta_hi: 0.0001328094585915096, alpha: 0.13257351185965646}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5285503566265106, theta_hi: 0.7314305305480957, alpha: 0.12984669855360886}
+        - {feature: 83, name: B4_std_diff_cut_4.8, kind: interval, polarity: 1, theta_lo: 0.19638212770223618, theta_hi: 0.22290586680173874, alpha: 0.12974843332997937}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.009073048830032349, theta_hi: 0.013203130569308996, alpha: 0.13814946543334117}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: 1, theta_lo: 0.010932122822850943, theta_hi: 0.02663816697895527, alpha: 0.12854764227781923}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.2971397936344147, theta_hi: 0.6546705067157745, alpha: 0.13733422297661457}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.079897165298462, theta_hi: 6.152245759963989, alpha: 0.13652145201895385}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 23.411620140075684, theta_hi: 44.57329177856445, alpha: 0.15256351134679585}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.07361111417412758, alpha: 0.11577619634496733}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.715277761220932, alpha: 0.14776270979869863}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 6.251500844955444, theta_hi: 8.527699947357178, alpha: 0.15315891900839898}
+        - {feature: 119, name: B7_gaps_per_beam_thr_2.4, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.02361111156642437, alpha: 0.13236680299488932}
+        - {feature: 118, name: B7_gaps_per_beam_thr_2.25, kind: threshold, polarity: -1, theta: 0.006944444729015231, alpha: 0.13823600554645263}
+        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.1474648416042328, theta_hi: 0.3085220158100128, alpha: 0.1462223422682244}
+        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: 1, theta_lo: 0.08936403319239616, theta_hi: 0.12903452664613724, alpha: 0.13211100634939157}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003066280041821301, theta_hi: 0.00709640490822494, alpha: 0.13803451623365368}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1784117892384529, theta_hi: 0.35412992537021637, alpha: 0.13746429714353195}
+        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.1289867553076538}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.5702452063560486, alpha: 0.1248647652028455}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8180555403232574, alpha: 0.14531693417087296}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.08468665927648544, theta_hi: 0.4022117406129837, alpha: 0.1413324753766788}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.09422753006219864, theta_hi: 0.1490146666765213, alpha: 0.13329362076832418}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8936822414398193, theta_hi: 2.6616270542144775, alpha: 0.1369654613806153}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.6569444537162781, theta_hi: 0.9236111044883728, alpha: 0.13460418605437302}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.125398635864258, theta_hi: 101.20806884765625, alpha: 0.11998197169172334}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.149796962738037, theta_hi: 5.211616516113281, alpha: 0.14840291286035096}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.06250000186264515, alpha: 0.13811583452680673}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.8159244060516357, theta_hi: 1.1679920554161072, alpha: 0.11941468065728383}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 0.5546613931655884, alpha: 0.12571029915160845}
+        - {feature: 96, name: B4_std_diff_cut_6.75, kind: interval, polarity: 1, theta_lo: 0.33200491964817047, theta_hi: 0.3535069227218628, alpha: 0.1451501445003577}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.000883588072611019, theta_hi: 0.00922546349465847, alpha: 0.13634598485656346}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.5546613931655884, theta_hi: 0.935916543006897, alpha: 0.12754834103264545}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.009674168191850185, theta_hi: 0.04120629280805588, alpha: 0.12402167182214424}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.005105351796373725, theta_hi: 0.019265513867139816, alpha: 0.11507048151193587}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 17.356748580932617, theta_hi: 86.26815795898438, alpha: 0.11570442950565274}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.7571709156036377, theta_hi: 3.1496541500091553, alpha: 0.15459846780299322}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.16054682433605194, theta_hi: 0.1867760345339775, alpha: 0.10831415115886923}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.941514402627945, theta_hi: 0.9742475152015686, alpha: 0.1204793928941432}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.17514068633317947, theta_hi: 0.24874930083751678, alpha: 0.1348979555201384}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.007802130654454231, alpha: 0.12027738957484786}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.008432355243712664, theta_hi: 0.01155779417604208, alpha: 0.13061307086544102}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 2.0459372997283936, theta_hi: 3.1484216451644897, alpha: 0.11185317585799613}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.07326146215200424, theta_hi: 0.13841553032398224, alpha: 0.1379286701422289}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.014313836116343737, theta_hi: 0.017469627782702446, alpha: 0.14068911397709272}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.05694444477558136, alpha: 0.13706633486448427}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.03625980764627457, theta_hi: 0.09173834696412086, alpha: 0.15328223470398414}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.019290690310299397, theta_hi: 0.09919479861855507, alpha: 0.14465841488363254}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.019954264163971, alpha: 0.14722592004716542}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3226077556610107, theta_hi: 3.0212879180908203, alpha: 0.13655379462094908}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.6538770198822021, theta_hi: 1.7290170192718506, alpha: 0.1474469704352565}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8624999821186066, alpha: 0.12979694971018146}
+        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.05266188457608223, theta_hi: 0.12865734845399857, alpha: 0.13336728961869362}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.088869359344244, theta_hi: 0.1351250857114792, alpha: 0.13055205947991358}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004438510164618492, alpha: 0.14216879584131698}
+        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: threshold, polarity: -1, theta: 0.04583333432674408, alpha: 0.13511971417934474}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.715277761220932, alpha: 0.14810799520845783}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.010278991889208555, theta_hi: 0.010924868751317263, alpha: 0.12578651345979866}
+        - {feature: 126, name: B7_gaps_per_beam_thr_3.45, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.012500000186264515, alpha: 0.15002891572347693}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: -5.760901694884524e-05, theta_hi: 0.008648314513266087, alpha: 0.11914432696575528}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00010124127584276721, theta_hi: 0.0039061394054442644, alpha: 0.14135974692259556}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.012500000186264515, alpha: 0.1366260253346691}
+        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: 1, theta_lo: 0.037836385890841484, theta_hi: 0.045620376244187355, alpha: 0.13816815960996567}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: -3.6706332418035e-12, theta_hi: 0.01826298888772726, alpha: 0.13267243661345182}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.010877597611397505, theta_hi: 0.01903866697102785, alpha: 0.11640562876057012}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.216164231300354, theta_hi: 8.527699947357178, alpha: 0.13176083026896301}
+        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: 1, theta_lo: 0.05972222238779068, theta_hi: 0.07361111417412758, alpha: 0.1395165928328968}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.003317154594697058, alpha: 0.13011459790413882}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0006398886034730822, theta_hi: 0.0013888406101614237, alpha: 0.11430770883955714}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.13518626987934113, theta_hi: 0.1937534138560295, alpha: 0.12328943985638185}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.010619872249662876, alpha: 0.11000464269882047}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.02653377689421177, theta_hi: 0.08437850698828697, alpha: 0.12847690871077974}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.00026051222812384367, theta_hi: 0.0019878032617270947, alpha: 0.12304480170811166}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.030832787044346333, theta_hi: 0.09586877375841141, alpha: 0.13145147067027727}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 15.708978176116943, theta_hi: 27.446654319763184, alpha: 0.12433809201785015}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.189616322517395, alpha: 0.11668320177681304}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.17670224606990814, theta_hi: 0.203526072204113, alpha: 0.13132625303969112}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: 1, theta_lo: 0.008804856799542904, theta_hi: 0.03321843780577183, alpha: 0.1224904969898684}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1768773794174194, theta_hi: 10.682445526123047, alpha: 0.12632520422366972}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 13.84447956085205, theta_hi: 16.064022064208984, alpha: 0.14213476414597426}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6062434315681458, theta_hi: 1.267041265964508, alpha: 0.13572523601556927}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9124999940395355, alpha: 0.13756511661138776}
+        - {feature: 131, name: B7_gaps_per_beam_thr_4.2, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.004166666767559946, alpha: 0.12877768964440955}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.038325071334839, theta_hi: 2.5995529890060425, alpha: 0.12805388452014255}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 10.166528224945068, theta_hi: 10.684391975402832, alpha: 0.12964410070138266}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.006348371505737305, theta_hi: 0.05573041923344135, alpha: 0.13463718616448891}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.026110555045306683, alpha: 0.125907515932692}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.3540024310350418, theta_hi: 0.7343131005764008, alpha: 0.11827257975969696}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.6680423021316528, theta_hi: 2.7960959672927856, alpha: 0.12468687994619547}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.08472222462296486, alpha: 0.1464738647296453}
+        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: 1, theta_lo: 0.04236855171620846, theta_hi: 0.08121845498681068, alpha: 0.15559006159085834}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.1529679298400879, theta_hi: 0.3528139740228653, alpha: 0.11997575709579489}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.007667207391932607, theta_hi: 0.012134978082031012, alpha: 0.11690088225906684}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.11390931531786919, theta_hi: 0.5282852649688721, alpha: 0.12220562797723271}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.784722238779068, alpha: 0.1267680842207632}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.12884262204170227, theta_hi: 0.2971397936344147, alpha: 0.136432912545896}
+        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.1307581107235523}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 10.688971996307373, theta_hi: 14.781405448913574, alpha: 0.12337392431305494}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8762289881706238, theta_hi: 3.045599579811096, alpha: 0.12673413666221622}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.0052103996276855, theta_hi: 6.152245759963989, alpha: 0.1281860314422029}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.287979319691658, theta_hi: 1.021017611026764, alpha: 0.11926582317052146}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.018732759170234203, theta_hi: 0.019403929822146893, alpha: 0.14073410644283635}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.22307341545820236, theta_hi: 0.35472118854522705, alpha: 0.137876399667394}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.009188227821141481, theta_hi: 0.010770637076348066, alpha: 0.12755006636688468}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7014421820640564, theta_hi: 1.1043592691421509, alpha: 0.1374955938766952}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.009674168191850185, theta_hi: 0.055340539664030075, alpha: 0.11458575148645452}
+        - {feature: 28, name: B3_mean_diff_cut_4.05, kind: interval, polarity: -1, theta_lo: 0.04107573442161083, theta_hi: 0.05418342165648937, alpha: 0.11272534393765209}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 1.6545845866203308, alpha: 0.142450679773699}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 18.060566902160645, theta_hi: 23.43126106262207, alpha: 0.123157482806297}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.007823752239346504, theta_hi: 0.012755726464092731, alpha: 0.14462172717145477}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.039016205817461014, theta_hi: 0.286487340927124, alpha: 0.11988094617317788}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006895119324326515, theta_hi: 0.0077937094029039145, alpha: 0.12748062183618014}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.4212141036987305, theta_hi: 16.628841400146484, alpha: 0.13737296253365106}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.10972222313284874, alpha: 0.15264176112092978}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.09290341287851334, theta_hi: 0.1679355949163437, alpha: 0.13083477976937424}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.0060346906539052725, alpha: 0.14364479806194483}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00024405564909102395, theta_hi: 0.03186238370835781, alpha: 0.13936662250783602}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.04305555671453476, alpha: 0.11909122264425027}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 2.0076897144317627, theta_hi: 11.037542819976807, alpha: 0.13064959538277676}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.6314274668693542, theta_hi: 15.923110485076904, alpha: 0.118504288949291}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.0023828587727621198, theta_hi: 0.0031209959415718913, alpha: 0.132579876414314}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.006966798333451152, theta_hi: 0.009931937325745821, alpha: 0.13464509129620109}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3226077556610107, theta_hi: 3.129431128501892, alpha: 0.12500720630864728}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 1.9130178689956665, alpha: 0.13914525817417883}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8541666567325592, alpha: 0.14197921248388015}
+        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: 1, theta_lo: 0.0612429715692997, theta_hi: 0.12903452664613724, alpha: 0.13032945502561216}
+        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.3085220158100128, theta_hi: 0.5650809407234192, alpha: 0.12270674662758888}
+        - {feature: 84, name: B4_std_diff_cut_4.95, kind: interval, polarity: 1, theta_lo: 0.20185736566781998, theta_hi: 0.4016955494880676, alpha: 0.12550726789034575}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.006202102871611714, theta_hi: 0.019290690310299397, alpha: 0.12304563545820914}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.00922546349465847, alpha: 0.13434602092291545}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.6985701322555542, theta_hi: 0.935916543006897, alpha: 0.14263174216986663}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.0360021498054266, theta_hi: 0.058183565735816956, alpha: 0.11646401684007583}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.004260207759216428, theta_hi: 0.06408368051052094, alpha: 0.11922061241952958}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.019954264163971, theta_hi: 3.345651626586914, alpha: 0.12676420868762125}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.13750000298023224, alpha: 0.13367415647140077}
+        - {feature: 113, name: B7_gaps_per_beam_thr_1.5, kind: interval, polarity: 1, theta_lo: 0.02361111156642437, theta_hi: 0.05694444477558136, alpha: 0.1286771598044406}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.007772027514874935, alpha: 0.12940873629685343}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0009251916198991239, theta_hi: 0.0075646929908543825, alpha: 0.11199396550753082}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.050469398498535, theta_hi: 8.68345308303833, alpha: 0.12347814309488837}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.09448801353573799, theta_hi: 0.11076115444302559, alpha: 0.13187934170324397}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.07083333656191826, theta_hi: 0.12916667014360428, alpha: 0.1259640538896582}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.761463701725006, theta_hi: 2.5923638343811035, alpha: 0.1320374658048493}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.14704855531454086, theta_hi: 0.2183329463005066, alpha: 0.11518746771997856}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.06940368935465813, theta_hi: 0.07528158649802208, alpha: 0.11888307782581199}
+        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 23.86836051940918, alpha: 0.14657677057478233}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.15694444626569748, alpha: 0.14727929835139306}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: threshold, polarity: 1, theta: 0.0026533661875873804, alpha: 0.14518707173823897}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.6544622182846069, theta_hi: 0.7383022606372833, alpha: 0.1232416123487102}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8762289881706238, theta_hi: 2.6616270542144775, alpha: 0.1356248238856047}
+        - {feature: 112, name: B7_gaps_per_beam_thr_1.35, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.04583333432674408, alpha: 0.11863494079978837}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7902777791023254, alpha: 0.13166515817470342}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9529102146625519, theta_hi: 0.9675331115722656, alpha: 0.13239819152603513}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 2.1486912965774536, theta_hi: 2.503544330596924, alpha: 0.1327779048407222}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 30.157084465026855, theta_hi: 38.272138595581055, alpha: 0.14429948749901814}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.210576057434082, theta_hi: 8.527699947357178, alpha: 0.13366344972950553}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9502735137939453, theta_hi: 0.985881119966507, alpha: 0.13985074707650397}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.1474648416042328, theta_hi: 0.8635470569133759, alpha: 0.1395834895034062}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 9.526745796203613, theta_hi: 14.885860919952393, alpha: 0.11686600236197235}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.13628394156694412, theta_hi: 0.21395117044448853, alpha: 0.12692968281324726}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.15416666865348816, alpha: 0.13445918356519748}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.795724332332611, theta_hi: 3.3015482425689697, alpha: 0.1228587083299415}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9236111044883728, alpha: 0.13149270931363247}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0009760654647834599, theta_hi: 0.002395462943241, alpha: 0.13719005595398442}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.1807903051376343, alpha: 0.13555042860406868}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.1561875194311142, theta_hi: 0.2245844155550003, alpha: 0.12545454477009105}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.009750678203999996, theta_hi: 0.01934910099953413, alpha: 0.12151969374245042}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.022552788257598877, theta_hi: 0.03522404283285141, alpha: 0.11311645332158732}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.941514402627945, theta_hi: 0.9685585796833038, alpha: 0.11925919663431721}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.2656792402267456, theta_hi: 0.8153188526630402, alpha: 0.1347508330701945}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.0007162383699323982, theta_hi: 0.003104832721874118, alpha: 0.11915982068136327}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.017740854993462563, theta_hi: 0.019724386744201183, alpha: 0.1204024694065758}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0011391417938284576, theta_hi: 0.0015442785224877298, alpha: 0.12997711111602778}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.0486111119389534, alpha: 0.12982549787393788}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.0044639145489782095, theta_hi: 0.006939020473510027, alpha: 0.12787830172827544}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0011548904585652053, theta_hi: 0.004949023947119713, alpha: 0.1347587756811441}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.008209122810512781, theta_hi: 0.01155779417604208, alpha: 0.11080351936632321}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.010770637076348066, theta_hi: 0.0141807422041893, alpha: 0.12299809421797377}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.313135147094727, theta_hi: 14.119308948516846, alpha: 0.10877976840497271}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8958333432674408, alpha: 0.1399860670636538}
+        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 18.125398635864258, alpha: 0.13008975605013404}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 4.0084967613220215, theta_hi: 6.155604839324951, alpha: 0.1473779811315301}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.015490632969886065, theta_hi: 0.020365078002214432, alpha: 0.1395634178474685}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.011121727991849184, theta_hi: 0.02004831936210394, alpha: 0.11787162889026198}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.9512044489383698, theta_hi: 2.103121757507324, alpha: 0.11189339822654049}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.07258516177535057, theta_hi: 0.2644287049770355, alpha: 0.10293784391258744}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.5245280265808105, theta_hi: 2.1984769105911255, alpha: 0.10630288079333672}
+        - {feature: 163, name: X1_max_range_fraction, kind: interval, polarity: 1, theta_lo: 0.009722222574055195, theta_hi: 0.031944445334374905, alpha: 0.12223763753402145}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.10972222313284874, alpha: 0.13928802923793285}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.10891943424940109, theta_hi: 0.1467164158821106, alpha: 0.12469017343352652}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.00922546349465847, alpha: 0.14545638475337103}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.8091715574264526, theta_hi: 3.489533543586731, alpha: 0.13070157655510262}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 2.0411646366119385, alpha: 0.1396799105169877}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8125, alpha: 0.13261710795057927}
+        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.015277778264135122, alpha: 0.13510451505831245}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.093440055847168, theta_hi: 5.211616516113281, alpha: 0.14223308496677675}
+        - {feature: 151, name: B7_gaps_per_beam_thr_7.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.009722222574055195, alpha: 0.14414898525188577}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.159619927406311, alpha: 0.12906388295115775}
+        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.1294592927031225}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.149796962738037, theta_hi: 6.152245759963989, alpha: 0.1240313821084009}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.11266367137432098, theta_hi: 0.17524342983961105, alpha: 0.11639830821941448}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.7981503903865814, theta_hi: 1.6982241868972778, alpha: 0.11083465758877127}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5285503566265106, theta_hi: 0.7478574812412262, alpha: 0.11694161794173044}
+        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: 1, theta_lo: 0.03710690326988697, theta_hi: 0.04488415643572807, alpha: 0.12494898369103155}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 0.7115181982517242, alpha: 0.13367817361747367}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.04356548748910427, theta_hi: 0.0981820859014988, alpha: 0.12621847114218435}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.010619872249662876, alpha: 0.13192999244643866}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.04027777910232544, alpha: 0.13506418914654364}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 2.0076897144317627, theta_hi: 12.878139019012451, alpha: 0.13288767817389238}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.005145596573129296, theta_hi: 0.02212682832032442, alpha: 0.11007549817655612}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.6314274668693542, theta_hi: 15.77339220046997, alpha: 0.125067825235468}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: threshold, polarity: 1, theta: 0.01167047442868352, alpha: 0.12581894438541638}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.019290690310299397, theta_hi: 0.03664476424455643, alpha: 0.13166910730387774}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.00829096743836999, theta_hi: 0.011929227039217949, alpha: 0.12363681912200306}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: -1, theta_lo: 0.04886707291007042, theta_hi: 0.14587894082069397, alpha: 0.12023533973416925}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.030529758892953396, theta_hi: 0.05573041923344135, alpha: 0.1242061521778222}
+        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.916627883911133, alpha: 0.12357347648041736}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.009336406365036964, theta_hi: 0.013541970867663622, alpha: 0.13449319735672854}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006532575702294707, theta_hi: 0.0077937094029039145, alpha: 0.13475830427318544}
+        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 23.82962131500244, alpha: 0.12742958188621323}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9375, alpha: 0.13380519505742874}
+    - positive: room
+      negatives: [doorway]
+      calibration: {a: 0.2742642269664913, b: 0.42382817461857875}
+      rounds: 352
+      training_error: 0
+      validation_error: 0.005174996595396977
+      stumps:
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.2562822103500366, theta_hi: 1.168324053287506, alpha: 0.9933513551420236}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003122215042822063, theta_hi: 0.006615092977881432, alpha: 0.9195582120480652}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.1180555559694767, alpha: 0.6679450275544492}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.011521879583597183, theta_hi: 0.015761896036565304, alpha: 0.5930855943970377}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.00010540969742578454, theta_hi: 0.003261552774347365, alpha: 0.4291744588351199}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.18325956910848618, theta_hi: 2.2078415155410767, alpha: 0.3863020235332221}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.14860156923532486, theta_hi: 0.4870235025882721, alpha: 0.3777277709933387}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.65086078643799, theta_hi: 29.793513298034668, alpha: 0.46712836262813034}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.1444575190544128, theta_hi: 2.6188896894454956, alpha: 0.3957929711309865}
+        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: -1, theta_lo: 0.06652994453907013, theta_hi: 0.09195005893707275, alpha: 0.3685676765837353}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0384709239006042, theta_hi: 1.9460421204566956, alpha: 0.2977662977266432}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004363410407677293, theta_hi: 0.0050548771396279335, alpha: 0.3703377173652101}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003195115481503308, theta_hi: 0.018415791913866997, alpha: 0.2792837440592721}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.024912486784160137, theta_hi: 0.029086540453135967, alpha: 0.2784147555833277}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 0.8242094814777374, theta_hi: 1.6885533332824707, alpha: 0.2719422712308155}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.008376022800803185, theta_hi: 0.09113756939768791, alpha: 0.26038641989353783}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8228892087936401, theta_hi: 1.230791985988617, alpha: 0.25913503120384374}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.047173479571938515, theta_hi: 0.08166179060935974, alpha: 0.26686036715601835}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.05138888955116272, theta_hi: 0.10972222313284874, alpha: 0.2316539449754924}
+        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 34.381540298461914, alpha: 0.2657093453293042}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.706575870513916, theta_hi: 3.1291728019714355, alpha: 0.23654663167646273}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.014247490093111992, theta_hi: 0.02243968565016985, alpha: 0.22956515513372094}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005031287670135498, theta_hi: 0.009974570944905281, alpha: 0.2430428803877731}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.5394541025161743, theta_hi: 2.9583330154418945, alpha: 0.26395362153769464}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0015575094148516655, theta_hi: 0.0033123145112767816, alpha: 0.22770005802619508}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.45317715406417847, theta_hi: 0.9350101053714752, alpha: 0.272983892939905}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.01806009840220213, theta_hi: 0.07582558691501617, alpha: 0.2616857992112682}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.04307771287858486, theta_hi: 0.07661134004592896, alpha: 0.2569781846660062}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.5909736156463623, theta_hi: 2.251902461051941, alpha: 0.217657505694998}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 9.797975508263335e-05, theta_hi: 0.0015761923277750611, alpha: 0.221998321801961}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022069037659093738, theta_hi: 0.004251493141055107, alpha: 0.20547867486017454}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.012545617297291756, theta_hi: 0.019999099895358086, alpha: 0.22429584040723452}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.07260452955961227, theta_hi: 0.19388379156589508, alpha: 0.2248974968261665}
+        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.2338753417134285, theta_hi: 0.2892088294029236, alpha: 0.2171215550820246}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 2.399827718734741, alpha: 0.23449159453733573}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13688182085752487, theta_hi: 0.19592127948999405, alpha: 0.2118126477336186}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.01628291793167591, theta_hi: 0.0739276073873043, alpha: 0.19692211654513941}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.004845599411055446, theta_hi: 0.14193857461214066, alpha: 0.1977540344178603}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.12398862093687057, theta_hi: 0.14227695018053055, alpha: 0.20879909446338923}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0014465114218182862, theta_hi: 0.0021599294850602746, alpha: 0.21760128328583342}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.11918526887893677, theta_hi: 0.3079614043235779, alpha: 0.1843879037265561}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 3.4949004650115967, theta_hi: 9.899771213531494, alpha: 0.20360805423310727}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -1.0322712063789368, theta_hi: -0.27871549129486084, alpha: 0.1892552439359054}
+        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 26.119098663330078, alpha: 0.21239711281869741}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.48210015892982483, theta_hi: 1.690528154373169, alpha: 0.2269633660341559}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -1.606884598004399e-05, theta_hi: 0.0064031099900603294, alpha: 0.2044999649354719}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1493457555770874, theta_hi: 6.774842023849487, alpha: 0.22863123276688269}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.0890219546854496, theta_hi: 0.13541783392429352, alpha: 0.1760387529936057}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008717305026948452, theta_hi: 0.0159846693277359, alpha: 0.19710357287495647}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.011007548775523901, theta_hi: 0.020481658168137074, alpha: 0.20713826058439247}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.014803529717028141, theta_hi: 0.01678246445953846, alpha: 0.18355872533324807}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.025450349785387516, theta_hi: 0.04615587554872036, alpha: 0.19376662680966178}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.5430555641651154, theta_hi: 0.840277761220932, alpha: 0.18829924366665307}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.3767004013061523, alpha: 0.1890468943821607}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.05545707978308201, theta_hi: 0.09116226807236671, alpha: 0.18567142522935345}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003241670783609152, theta_hi: 0.006615092977881432, alpha: 0.1937921557621907}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 0.0006004027673043311, theta_hi: 0.006434935377910733, alpha: 0.2199078072534755}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.1747233122587204, theta_hi: 0.41141974925994873, alpha: 0.17574337277611393}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.2871019244194031, theta_hi: 0.5316957831382751, alpha: 0.17881057594902888}
+        - {feature: 4, name: B3_mean_diff_cut_0.45, kind: interval, polarity: 1, theta_lo: 1.3443397165247006e-05, theta_hi: 0.0002513426006771624, alpha: 0.19373462528656055}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03339216485619545, theta_hi: 0.03793976455926895, alpha: 0.18193840673389838}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03967464528977871, theta_hi: 0.06671107187867165, alpha: 0.1685930477870424}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.014170022681355476, theta_hi: 0.09843623638153076, alpha: 0.18646801279119274}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.006323728710412979, alpha: 0.20316494101743682}
+        - {feature: 96, name: B4_std_diff_cut_6.75, kind: interval, polarity: 1, theta_lo: 0.4000079780817032, theta_hi: 0.4581766575574875, alpha: 0.17738851366254738}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18779825419187546, theta_hi: 0.2526635378599167, alpha: 0.1919689737198718}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.001284073106944561, theta_hi: 0.0033123145112767816, alpha: 0.17778121640016434}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8851543962955475, theta_hi: 1.230791985988617, alpha: 0.22499412983856967}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.019989047199487686, theta_hi: 0.06139424443244934, alpha: 0.19061377267165422}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.6245205402374268, theta_hi: 2.223963975906372, alpha: 0.1664391140095556}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.08744949847459793, theta_hi: 0.10710249096155167, alpha: 0.15394827719413876}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.18225278705358505, theta_hi: 0.28700654208660126, alpha: 0.19069259997641302}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.011840364430099726, theta_hi: 0.05430491268634796, alpha: 0.15390933118038785}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.07230932265520096, theta_hi: 0.1301804929971695, alpha: 0.17341590205381016}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.009351469576358795, theta_hi: 0.026549067348241806, alpha: 0.1641871932360779}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0016552803572267294, theta_hi: 0.0033123145112767816, alpha: 0.16060402253161812}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.9286394119262695, theta_hi: 4.128647565841675, alpha: 0.18785620878369277}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 2.425780177116394, alpha: 0.17644440033397746}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.01752540562301874, theta_hi: 0.02321402821689844, alpha: 0.1670860375843769}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: 1.902492158478708e-06, theta_hi: 0.005440899869427085, alpha: 0.1450083626488011}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.0902777798473835, alpha: 0.16151612975463103}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.6875, theta_hi: 0.9208333194255829, alpha: 0.18638023500737014}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08651601150631905, theta_hi: 0.11419761553406715, alpha: 0.15769676949500483}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9722623527050018, theta_hi: 0.9743629097938538, alpha: 0.1749822707759463}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.18188835680484772, theta_hi: 0.2313798889517784, alpha: 0.17127294059951562}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004198021022602916, theta_hi: 0.007808668306097388, alpha: 0.16508151848599417}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.06422639265656471, theta_hi: 0.08118827641010284, alpha: 0.1807938956251019}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.10446906089782715, theta_hi: 0.12382528930902481, alpha: 0.17392762331926936}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.05031580477952957, theta_hi: 0.05475522391498089, alpha: 0.17213787248319673}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.9984020590782166, alpha: 0.15864237282815793}
+        - {feature: 40, name: B3_mean_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.1074540913105011, theta_hi: 0.1406729519367218, alpha: 0.19918568461946692}
+        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: 1, theta_lo: 0.012500000186264515, theta_hi: 0.031944445334374905, alpha: 0.17798187986595823}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025561529910191894, theta_hi: 0.0049458525609225035, alpha: 0.1561680841215882}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004198021022602916, theta_hi: 0.005555566633120179, alpha: 0.17300170491926703}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.04277840070426464, theta_hi: 0.07161211967468262, alpha: 0.17051693843538518}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.008058820851147175, theta_hi: 0.041612494736909866, alpha: 0.1601766164173771}
+        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.020711292512714863, theta_hi: 0.07726620510220528, alpha: 0.15241789674256473}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0012521452736109495, theta_hi: 0.23919100314378738, alpha: 0.1581078186800807}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.007079230155795813, theta_hi: 0.023590106517076492, alpha: 0.17713227328993295}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.0338693019002676, theta_hi: 0.03793976455926895, alpha: 0.14451154522553616}
+        - {feature: 122, name: B7_gaps_per_beam_thr_2.85, kind: interval, polarity: 1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.16742864914801514}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.014170022681355476, theta_hi: 0.025450349785387516, alpha: 0.1414364095162661}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.013840858358889818, theta_hi: 0.020369520410895348, alpha: 0.19736147590516845}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.2824666351079941, theta_hi: 0.3488967716693878, alpha: 0.15924500218964768}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.42209838330745697, theta_hi: 0.8851543962955475, alpha: 0.1461926911768289}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.006561271380633116, theta_hi: 0.00894366204738617, alpha: 0.14953007527101994}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.5316957831382751, theta_hi: 0.6622370481491089, alpha: 0.1667320540219329}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.013245495036244392, theta_hi: 0.014399412088096142, alpha: 0.16790088458694585}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.4956597089767456, alpha: 0.15274635939842815}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.31938648223877, theta_hi: 56.247575759887695, alpha: 0.15716277341522905}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 1.9514739513397217, theta_hi: 2.52125883102417, alpha: 0.15477905145800358}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.19306381046772003, theta_hi: 1.006811261177063, alpha: 0.14933791595200357}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.48210015892982483, theta_hi: 1.0523127317428589, alpha: 0.15146682396823585}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: -1, theta_lo: 0.011179259046912193, theta_hi: 0.017316241748631, alpha: 0.18069550329500098}
+        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.27128612995147705, theta_hi: 0.42098602652549744, alpha: 0.13701007100635923}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.01806009840220213, theta_hi: 0.07582558691501617, alpha: 0.15581517509547888}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.011915888637304306, theta_hi: 0.03033967036753893, alpha: 0.15904837643904748}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.0866073369979858, theta_hi: 1.230791985988617, alpha: 0.16210417726856793}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.020289665088057518, alpha: 0.18160737311526928}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0038100271485745907, theta_hi: 0.0049458525609225035, alpha: 0.15671025928787244}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.02417030930519104, theta_hi: 0.03953723423182964, alpha: 0.1854991666120648}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.003806716878898442, theta_hi: 0.00824924185872078, alpha: 0.15548721526103917}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -0.27871549129486084, theta_hi: 1.8175162076950073, alpha: 0.17587534406376443}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.17536479234695435, theta_hi: 0.27094291150569916, alpha: 0.1631149974209133}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.08750000223517418, alpha: 0.18792888998379761}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.3332790583372116, theta_hi: 0.7117873728275299, alpha: 0.16510215277023738}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4870235025882721, theta_hi: 1.144542396068573, alpha: 0.15161949110836873}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.011840364430099726, theta_hi: 0.05430491268634796, alpha: 0.1511802631289281}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.522000789642334, theta_hi: 2.9583330154418945, alpha: 0.16381783284762702}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.912294328212738, theta_hi: 3.1291728019714355, alpha: 0.16593793681381927}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.007122252834960818, theta_hi: 0.009974570944905281, alpha: 0.15111897155555287}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.0064036184921860695, alpha: 0.15734260358511445}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.04248431883752346, theta_hi: 0.07661134004592896, alpha: 0.1676969769655382}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.20747792720794678, theta_hi: 0.2719978243112564, alpha: 0.15167479015414984}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.022435488179326057, theta_hi: 0.03165851905941963, alpha: 0.15666400541850528}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.012315348256379366, theta_hi: 0.023814168758690357, alpha: 0.16177249743991473}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.07103153318166733, theta_hi: 0.08551351726055145, alpha: 0.1660133056177103}
+        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.27128612995147705, theta_hi: 0.30082719027996063, alpha: 0.15889330382787611}
+        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.17128335684537888, theta_hi: 0.20616701990365982, alpha: 0.1547635287651617}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.009562096558511257, theta_hi: 0.01686159148812294, alpha: 0.14362549630864616}
+        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 33.8937873840332, alpha: 0.16859272639117615}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025371889350935817, theta_hi: 0.0049458525609225035, alpha: 0.14472514133612}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08676881715655327, theta_hi: 0.11419761553406715, alpha: 0.15945697513030846}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.035035813227295876, theta_hi: 0.03704780340194702, alpha: 0.17543833344325782}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.09861111268401146, alpha: 0.16857532150005453}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -2.633361600601347e-05, theta_hi: 1.8197727513324935e-05, alpha: 0.1719347169377047}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.39487358927726746, theta_hi: 0.7674684226512909, alpha: 0.18206764607457773}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.4000151604413986, theta_hi: 0.6115696728229523, alpha: 0.14601763074729415}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.021009359508752823, theta_hi: 0.041612494736909866, alpha: 0.15029836210955713}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.008107044734060764, theta_hi: 0.009691831655800343, alpha: 0.1354916872791664}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0029245506739243865, theta_hi: 0.014459682162851095, alpha: 0.13915508682013658}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.6297922134399414, alpha: 0.15517315218197017}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.14328886568546295, theta_hi: 0.6493059694766998, alpha: 0.15699304363307445}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.008058820851147175, theta_hi: 0.014762576669454575, alpha: 0.15177234577536738}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -4.588851254538895e-07, theta_hi: 0.0064031099900603294, alpha: 0.14743378897362638}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.0131847457960248, theta_hi: 0.017638000659644604, alpha: 0.13979410689203817}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.00894366204738617, theta_hi: 0.11692031100392342, alpha: 0.13271927000340855}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.06692195311188698, theta_hi: 0.11148639023303986, alpha: 0.15137640777616815}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 3.4949004650115967, theta_hi: 3.7629523277282715, alpha: 0.14827904390554303}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.5136064291000366, theta_hi: 0.788201630115509, alpha: 0.15012649030255204}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: -1, theta_lo: 0.006697718985378742, theta_hi: 0.011027976404875517, alpha: 0.14171643230285114}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0012363867135718465, theta_hi: 0.0033123145112767816, alpha: 0.14705861429609288}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.788962483406067, theta_hi: 3.1328660249710083, alpha: 0.1730835773879432}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 2.609267234802246, alpha: 0.1471741127660501}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.030670455656945705, theta_hi: 0.03947652690112591, alpha: 0.16912364402231367}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.03679828345775604, theta_hi: 0.07161211967468262, alpha: 0.16380802979832515}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.014170022681355476, theta_hi: 0.05369988642632961, alpha: 0.1587855468844568}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029694876866415143, theta_hi: 0.005643833894282579, alpha: 0.13421363959372484}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.021143851801753044, theta_hi: 0.06422639265656471, alpha: 0.15034685237840076}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022113798186182976, theta_hi: 0.0033123145112767816, alpha: 0.16344917234983597}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.4180417656898499, theta_hi: 1.9759563207626343, alpha: 0.1632983027248086}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.009077857714146376, theta_hi: 0.028727236203849316, alpha: 0.14298586439341776}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.017931106500327587, theta_hi: 0.029250035993754864, alpha: 0.13770241668847313}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.025215337984263897, theta_hi: 0.05577699467539787, alpha: 0.16222735711951644}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.017194083891808987, theta_hi: 0.07277907058596611, alpha: 0.1416040314579449}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.022468949668109417, theta_hi: 0.04615587554872036, alpha: 0.13819669630120637}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.36980387568473816, theta_hi: 0.3961552232503891, alpha: 0.15404391264425005}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.933093547821045, theta_hi: 4.1195971965789795, alpha: 0.16100749813167625}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0032902180682867765, theta_hi: 0.003855314338579774, alpha: 0.14863688232778094}
+        - {feature: 120, name: B7_gaps_per_beam_thr_2.55, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.031944445334374905, alpha: 0.14331094506781178}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.11630917713046074, theta_hi: 0.19388379156589508, alpha: 0.1768072728213949}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.022440314292907715, theta_hi: 0.05710011534392834, alpha: 0.13723516384796364}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.0165559658780694, theta_hi: 0.021210016682744026, alpha: 0.15337995848872654}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.013200793415307999, theta_hi: 0.03698966093361378, alpha: 0.1541846027367938}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: 1, theta_lo: 0.33937570452690125, theta_hi: 0.37122081220149994, alpha: 0.15425752851845806}
+        - {feature: 82, name: B4_std_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.2937810719013214, theta_hi: 0.31701895594596863, alpha: 0.17218116891003685}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.31938648223877, theta_hi: 21.606411933898926, alpha: 0.14065485736822117}
+        - {feature: 90, name: B4_std_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.4477827847003937, theta_hi: 0.5203613936901093, alpha: 0.16853632976119703}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.019907288253307343, theta_hi: 0.09607069566845894, alpha: 0.14626767910627683}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.21044351905584335, theta_hi: 0.26991379261016846, alpha: 0.13443691155268128}
+        - {feature: 116, name: B7_gaps_per_beam_thr_1.95, kind: interval, polarity: 1, theta_lo: 0.004166666767559946, theta_hi: 0.009722222574055195, alpha: 0.1438856456989105}
+        - {feature: 84, name: B4_std_diff_cut_4.95, kind: interval, polarity: -1, theta_lo: 0.15743385255336761, theta_hi: 0.28130321204662323, alpha: 0.1533848000671955}
+        - {feature: 79, name: B4_std_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.28199465572834015, theta_hi: 0.4033399671316147, alpha: 0.1302852920763616}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.919804573059082, theta_hi: 6.045631170272827, alpha: 0.13876948112279613}
+        - {feature: 213, name: S_max_side_length, kind: threshold, polarity: 1, theta: 6.063517332077026, alpha: 0.15224512707325427}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 61.4562931060791, theta_hi: 77.27932739257812, alpha: 0.1459542167345045}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.02361111156642437, theta_hi: 0.09861111268401146, alpha: 0.1551473972522224}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.023218032903969288, theta_hi: 0.16647593677043915, alpha: 0.13790593044568825}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0011308184475637972, theta_hi: 0.0021900262217968702, alpha: 0.15992208075221095}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.42760567367076874, theta_hi: 2.2951079607009888, alpha: 0.1426437454184744}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.1317387893795967, theta_hi: 0.25960673391819, alpha: 0.15192223276281244}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: -7.512956653954461e-05, theta_hi: 0.0004543300747172907, alpha: 0.17064603072530876}
+        - {feature: 40, name: B3_mean_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.06644520163536072, theta_hi: 0.1406729519367218, alpha: 0.14887356107165148}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029694876866415143, theta_hi: 0.0038744640769436955, alpha: 0.15322908616161157}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.008376022800803185, theta_hi: 0.16044487804174423, alpha: 0.14444959244235422}
+        - {feature: 48, name: B3_mean_diff_cut_7.05, kind: interval, polarity: 1, theta_lo: 0.07636816799640656, theta_hi: 0.08737093582749367, alpha: 0.13769604185029632}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.12252230569720268, theta_hi: 0.13098233193159103, alpha: 0.15750947749969246}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.65086078643799, theta_hi: 29.765183448791504, alpha: 0.14723813412975228}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.01806009840220213, theta_hi: 0.07582558691501617, alpha: 0.13665421595007124}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.008107044734060764, theta_hi: 0.011265098117291927, alpha: 0.14415746456281844}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.05337644927203655, theta_hi: 0.14040660858154297, alpha: 0.14172918340147084}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.004284068709239364, theta_hi: 0.01591322384774685, alpha: 0.12632402978793314}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.07038481533527374, theta_hi: 0.09092825651168823, alpha: 0.1383208477437381}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0013886218657717109, theta_hi: 0.0033123145112767816, alpha: 0.14260895419227812}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8851543962955475, theta_hi: 1.230791985988617, alpha: 0.17181851380278013}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.638837456703186, theta_hi: 0.8987145125865936, alpha: 0.14386476997051673}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.17941899597644806, theta_hi: 0.5071536004543304, alpha: 0.14394636664099383}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.023590106517076492, theta_hi: 0.08776935935020447, alpha: 0.14574531546653702}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.002436994924210012, theta_hi: 0.06692195311188698, alpha: 0.14078010236258637}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.41377921402454376, theta_hi: 1.1887202858924866, alpha: 0.133580119053796}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.04027777910232544, theta_hi: 0.12361111119389534, alpha: 0.15580274436346847}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9471818208694458, theta_hi: 0.9720270335674286, alpha: 0.15562581453512356}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.01805555634200573, alpha: 0.15395039993739673}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.5228358805179596, theta_hi: 0.8035820722579956, alpha: 0.1470269062268445}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.6538978815078735, theta_hi: 0.7509582042694092, alpha: 0.14358131808988533}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.12024422734975815, theta_hi: 0.17472614347934723, alpha: 0.1630898766524488}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.251902461051941, theta_hi: 2.386394500732422, alpha: 0.1382970369797925}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.30262985825538635, theta_hi: 0.48053593933582306, alpha: 0.15974716355158186}
+        - {feature: 81, name: B4_std_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.279329776763916, theta_hi: 0.3085077702999115, alpha: 0.14301027144860515}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0029245506739243865, theta_hi: 0.014896873384714127, alpha: 0.1580988284525448}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 1.7683153748512268, theta_hi: 2.052780032157898, alpha: 0.13860981238573483}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1493457555770874, theta_hi: 4.425034999847412, alpha: 0.1472402457750101}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.021990162320435047, theta_hi: 0.06282356008887291, alpha: 0.12628026171250403}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.02608954906463623, theta_hi: 0.03947652690112591, alpha: 0.14279095207817274}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 2.5394541025161743, alpha: 0.14447487793228989}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 17.191462516784668, theta_hi: 40.20005416870117, alpha: 0.12881384710250154}
+        - {feature: 43, name: B3_mean_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.08280820772051811, theta_hi: 0.14314541965723038, alpha: 0.14394442233560645}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 9.151458289125003e-05, theta_hi: 0.004693221300840378, alpha: 0.14440559168656886}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.4106498807668686, theta_hi: 0.9055601358413696, alpha: 0.14837435811211536}
+        - {feature: 124, name: B7_gaps_per_beam_thr_3.15, kind: interval, polarity: 1, theta_lo: 0.009722222574055195, theta_hi: 0.01805555634200573, alpha: 0.14761535453095367}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03339216485619545, theta_hi: 0.035807110369205475, alpha: 0.16327116377145628}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.004970527952536941, theta_hi: 0.005547263193875551, alpha: 0.14970277124557888}
+        - {feature: 86, name: B4_std_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.19412635266780853, theta_hi: 0.4256907105445862, alpha: 0.15299738849060274}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -0.27871549129486084, theta_hi: 1.8175162076950073, alpha: 0.1330399233998729}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.026273351162672043, theta_hi: 0.03165851905941963, alpha: 0.14234845189016684}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0012947568902745843, theta_hi: 0.0033123145112767816, alpha: 0.12422608377595915}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8851543962955475, theta_hi: 1.230791985988617, alpha: 0.1477781712285212}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.1501023769378662, theta_hi: 2.117521286010742, alpha: 0.125648022329621}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.001716326572932303, theta_hi: 0.0033123145112767816, alpha: 0.15267929871131766}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.1532423123717308, theta_hi: 0.7117873728275299, alpha: 0.1649223065041722}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.006974223302677274, theta_hi: 0.00802434328943491, alpha: 0.15868030326144025}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.020289665088057518, alpha: 0.15999345740680132}
+        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.06644680723547935, theta_hi: 0.07938705012202263, alpha: 0.14182086662581214}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.7846997678279877, theta_hi: 1.0650430917739868, alpha: 0.147913158613899}
+        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: -1, theta_lo: 0.08087578043341637, theta_hi: 0.09032787010073662, alpha: 0.16139109475349792}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.009351469576358795, theta_hi: 0.017923399806022644, alpha: 0.1575513089166709}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.00888841412961483, theta_hi: 0.02417030930519104, alpha: 0.13815670896817092}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.06422639265656471, theta_hi: 0.2313798889517784, alpha: 0.1399851580802248}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13688182085752487, theta_hi: 0.20241741091012955, alpha: 0.13501206715146685}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.11214475706219673, theta_hi: 0.18748143315315247, alpha: 0.16593725810291568}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.09166552126407623, theta_hi: 0.151774562895298, alpha: 0.13102331647421872}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.006561271380633116, theta_hi: 0.00894366204738617, alpha: 0.14316875764425288}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: 1, theta_lo: 0.04092738777399063, theta_hi: 0.04248431883752346, alpha: 0.15134514873585564}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: -1, theta_lo: 0.031429700553417206, theta_hi: 0.03507442772388458, alpha: 0.167378130905285}
+        - {feature: 90, name: B4_std_diff_cut_5.85, kind: interval, polarity: 1, theta_lo: 0.3431248068809509, theta_hi: 0.4477827847003937, alpha: 0.13094839048536785}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.04521492123603821, theta_hi: 0.05813671834766865, alpha: 0.14692941777416527}
+        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: 1, theta_lo: 0.14364491403102875, theta_hi: 0.2338753417134285, alpha: 0.15427861722167727}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.03444458171725273, theta_hi: 0.08846230059862137, alpha: 0.13406471923438806}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.013969419058412313, theta_hi: 0.10801562666893005, alpha: 0.14617262523275856}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.1317387893795967, theta_hi: 0.18686825037002563, alpha: 0.14476193506270285}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -2.2327338228933513e-05, theta_hi: 0.00017859337094705552, alpha: 0.16160324361186718}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.38508370518684387, theta_hi: 1.50424724817276, alpha: 0.13308257311570246}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.11630917713046074, theta_hi: 0.19388379156589508, alpha: 0.14939430903411147}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.19542226195335388, theta_hi: 0.4047810137271881, alpha: 0.14333162733274876}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.58124828338623, theta_hi: 37.45425224304199, alpha: 0.13197033010731243}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.912294328212738, theta_hi: 6.093268156051636, alpha: 0.13875724915714005}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.017535841092467308, theta_hi: 0.02029129397124052, alpha: 0.12850046447677635}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.032645588740706444, theta_hi: 0.03842037171125412, alpha: 0.14014687588709943}
+        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.2484121024608612, theta_hi: 0.2896726578474045, alpha: 0.1380339070287469}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004363410407677293, theta_hi: 0.008697341196238995, alpha: 0.1619153658975725}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.1293841302394867, theta_hi: 0.1450708955526352, alpha: 0.16220044089401742}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008717305026948452, theta_hi: 0.018149838782846928, alpha: 0.16504253647656786}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0031831363448873162, theta_hi: 0.003855314338579774, alpha: 0.1453102978780519}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.07812735810875893, theta_hi: 0.10556115210056305, alpha: 0.13766039280058373}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.16181960701942444, theta_hi: 0.21290022134780884, alpha: 0.1355610748936234}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 30.931636810302734, theta_hi: 38.884145736694336, alpha: 0.13349278202176576}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.7069444358348846, theta_hi: 0.784722238779068, alpha: 0.1397539720386725}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.223963975906372, theta_hi: 3.1638684272766113, alpha: 0.13409411139608005}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025371889350935817, theta_hi: 0.0049458525609225035, alpha: 0.13967154685183042}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.014613380189985037, theta_hi: 0.016058861277997494, alpha: 0.15268035353327575}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.19306381046772003, theta_hi: 1.230791985988617, alpha: 0.16156771377134846}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.013245495036244392, theta_hi: 0.015680300071835518, alpha: 0.14850004832699004}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4870235025882721, theta_hi: 1.0866073369979858, alpha: 0.13533088146720396}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.788962483406067, theta_hi: 2.905973196029663, alpha: 0.13128647795679643}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0022071858402341604, theta_hi: 0.0049458525609225035, alpha: 0.13915338164588806}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.023218032903969288, theta_hi: 0.07413434609770775, alpha: 0.15581932851204727}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.1405121609568596, theta_hi: 0.26991379261016846, alpha: 0.13314404889850365}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.09116226807236671, theta_hi: 0.5071536004543304, alpha: 0.17075437037860972}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.017728101462125778, theta_hi: 0.03651261702179909, alpha: 0.15242949941179137}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.009562096558511257, theta_hi: 0.01686159148812294, alpha: 0.15114469972433978}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.1357610523700714, theta_hi: 0.29690125584602356, alpha: 0.1302223352388819}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.012364563532173634, theta_hi: 0.025337996892631054, alpha: 0.13447858143914276}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.036848677322268486, theta_hi: 0.07161211967468262, alpha: 0.17106076930427155}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.04316849634051323, theta_hi: 0.06139424443244934, alpha: 0.15377795239655692}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0029245506739243865, theta_hi: 0.013095373287796974, alpha: 0.14299098309254618}
+        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 37.45425224304199, alpha: 0.14444885322208498}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.7311710715293884, alpha: 0.129436004008866}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.03593703545629978, theta_hi: 0.0739276073873043, alpha: 0.14082149752441372}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.9337511658668518, theta_hi: 2.4521875381469727, alpha: 0.13993010125847236}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.06303142383694649, theta_hi: 0.09438381344079971, alpha: 0.13252757001357945}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.19077403843402863, theta_hi: 0.26287350058555603, alpha: 0.14750006524877918}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.03940729238092899, theta_hi: 0.15368852019309998, alpha: 0.14010606711087775}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 27.012499809265137, theta_hi: 38.70391845703125, alpha: 0.13543731450865903}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.961786538362503, theta_hi: 0.9733076095581055, alpha: 0.13302487832368165}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.1887202858924866, alpha: 0.14788582793299454}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.9701175689697266, theta_hi: 7.008042573928833, alpha: 0.13164574792963327}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.04618756286799908, theta_hi: 0.04899275861680508, alpha: 0.12948992660336378}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.15253205597400665, theta_hi: 0.18834934383630753, alpha: 0.15624179057976656}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.09861111268401146, alpha: 0.15048808172922037}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.17835891246795654, theta_hi: 0.27094291150569916, alpha: 0.14020419619345548}
+        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.23135849833488464, theta_hi: 0.2728220522403717, alpha: 0.12719708501954605}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.35619883239269257, theta_hi: 1.6848861575126648, alpha: 0.14386249563727777}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.015815405175089836, theta_hi: 0.026765714399516582, alpha: 0.16484164709934085}
+        - {feature: 97, name: B4_std_diff_cut_6.9, kind: interval, polarity: 1, theta_lo: 0.3487086445093155, theta_hi: 0.3867415189743042, alpha: 0.15749888978332355}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.007122252834960818, theta_hi: 0.007823002059012651, alpha: 0.14653238355603143}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0009736349747981876, theta_hi: 0.0033123145112767816, alpha: 0.13984322863185372}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.9502895176410675, theta_hi: 1.230791985988617, alpha: 0.13152471240014013}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13688182085752487, theta_hi: 0.20241741091012955, alpha: 0.13723907296846855}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0004883867513854057, theta_hi: 0.0013886218657717109, alpha: 0.13850354281091498}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.04354662820696831, theta_hi: 0.09070352092385292, alpha: 0.13630985191363537}
+        - {feature: 39, name: B3_mean_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.08694330602884293, theta_hi: 0.16958660632371902, alpha: 0.15183699860716213}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022069037659093738, theta_hi: 0.00829252414405346, alpha: 0.14558298254497457}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.008376022800803185, theta_hi: 0.10280118882656097, alpha: 0.13245182714414236}
+        - {feature: 156, name: B10_minima_angle, kind: threshold, polarity: 1, theta: 2.5394541025161743, alpha: 0.12960857016750438}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.366171658039093, alpha: 0.14303021010567943}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.1354752853512764, theta_hi: 0.26320864260196686, alpha: 0.1417713213505113}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.039756812155246735, theta_hi: 0.1293841302394867, alpha: 0.13952721192818832}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -1.606884598004399e-05, theta_hi: 0.0064031099900603294, alpha: 0.14610600808036012}
+        - {feature: 97, name: B4_std_diff_cut_6.9, kind: interval, polarity: -1, theta_lo: 0.3867415189743042, theta_hi: 0.4107545465230942, alpha: 0.15387729247159376}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.02883176226168871, theta_hi: 0.03444458171725273, alpha: 0.14603903972870688}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0038100271485745907, theta_hi: 0.0049458525609225035, alpha: 0.14830747822514273}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.38508370518684387, theta_hi: 1.0523127317428589, alpha: 0.14184217237411242}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 39.68050193786621, theta_hi: 77.27932739257812, alpha: 0.14532713404746922}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.5979057252407074, theta_hi: 0.8257390856742859, alpha: 0.12844730000620985}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.07819496095180511, theta_hi: 0.19611027836799622, alpha: 0.14291395530923953}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.25442148745059967, theta_hi: 0.5280454754829407, alpha: 0.1335238259465103}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.006555924890562892, theta_hi: 0.009974570944905281, alpha: 0.14967786828598695}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029694876866415143, theta_hi: 0.0038688936037942767, alpha: 0.14845022763386523}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.009495547506958246, theta_hi: 0.1618070900440216, alpha: 0.14530534127683203}
+        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.21290022134780884, theta_hi: 0.22422534972429276, alpha: 0.15690352508628858}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.0379119198769331, theta_hi: 0.03967464528977871, alpha: 0.15497498498297468}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.02153110969811678, theta_hi: 0.02883176226168871, alpha: 0.14945224200216758}

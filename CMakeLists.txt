@@ -92,7 +92,7 @@ foreach(tool ${SEMANTIC_PLACES_TOOLS})
 endforeach()
 
 # Benchmarks (`make bench`): plain executables that print figures; not tests.
-set(SEMANTIC_PLACES_BENCHMARKS bench_boosting bench_features bench_simulator)
+set(SEMANTIC_PLACES_BENCHMARKS bench_boosting bench_features bench_pipeline bench_simulator)
 foreach(bench ${SEMANTIC_PLACES_BENCHMARKS})
   add_executable(${bench} src/bench/${bench}.cpp)
   target_link_libraries(${bench} ${PROJECT_NAME}_core pthread)

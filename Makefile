@@ -50,7 +50,11 @@ test: deps build
 	mkdir -p $(WS)/ros_home/log
 	-bash dev/run_checks.sh $(WS)/build/test_results/static_checks
 	$(SETUP) && $(TEST_ENV) $(CATKIN) run_tests -j1
-	catkin_test_results --verbose $(WS)/build/test_results
+	@catkin_test_results --verbose $(WS)/build/test_results > $(WS)/test_summary.txt; rc=$$?; \
+	  cat $(WS)/test_summary.txt; \
+	  awk '/^Summary:/ {t=$$2; e=$$4; f=$$6; s=$$8; printf "%d passed, %d failed, %d skipped\n", t-e-f-s, e+f, s}' \
+	    $(WS)/test_summary.txt; \
+	  exit $$rc
 
 demo: deps build
 	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/demo.sh $(CURDIR)/demo_out

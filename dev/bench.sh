@@ -10,6 +10,9 @@ echo
 echo "== boosting: our trainer vs OpenCV cv::ml::Boost on identical data =="
 rosrun semantic_places bench_boosting --json "$out/boosting.json" ${BENCH_BOOSTING_ARGS:-}
 echo
+echo "== whole pipeline per scan with the shipped 180-degree model =="
+rosrun semantic_places bench_pipeline --model "$(rospack find semantic_places)/models/laser_180.yaml" --json "$out/pipeline.json"
+echo
 echo "== scan simulator (ray casting) =="
 rosrun semantic_places bench_simulator --json "$out/simulator.json"
 echo

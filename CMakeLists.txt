@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   nav_msgs
   rosbag
   roscpp
+  rosgraph_msgs
   sensor_msgs
   std_msgs
   tf2_msgs
@@ -35,7 +36,7 @@ generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs rosbag roscpp sensor_msgs std_msgs tf2_msgs
+  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2_msgs
 )
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -53,6 +54,7 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/place_classifier.cpp
   src/core/place_model.cpp
   src/core/polygon_approximation.cpp
+  src/core/run_simulator.cpp
   src/core/scan_sequence.cpp
   src/core/scan_simulator.cpp
   src/core/training.cpp
@@ -74,7 +76,7 @@ add_library(${PROJECT_NAME}_ros
 target_include_directories(${PROJECT_NAME}_ros PUBLIC include)
 target_include_directories(${PROJECT_NAME}_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------------------------------------------------------------
 # Tools: `rosrun semantic_places <tool> --help`.
@@ -84,12 +86,15 @@ target_compile_definitions(${PROJECT_NAME}_tool_common PRIVATE
   SEMANTIC_PLACES_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   SEMANTIC_PLACES_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/config"
 )
-set(SEMANTIC_PLACES_TOOLS evaluate generate_world train)
+set(SEMANTIC_PLACES_TOOLS evaluate generate_world simulate_run train)
 foreach(tool ${SEMANTIC_PLACES_TOOLS})
   add_executable(${tool} src/tools/${tool}.cpp)
   target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
     nlohmann_json::nlohmann_json)
 endforeach()
+# simulate_run writes ROS bags: it needs the generated message headers and the catkin include path (rosbag).
+add_dependencies(simulate_run ${PROJECT_NAME}_generate_messages_cpp)
+target_include_directories(simulate_run SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 
 # Benchmarks (`make bench`): plain executables that print figures; not tests.
 set(SEMANTIC_PLACES_BENCHMARKS bench_boosting bench_features bench_pipeline bench_simulator)
@@ -128,6 +133,7 @@ if(CATKIN_ENABLE_TESTING)
     test_place_classifier
     test_place_model
     test_polygon_approximation
+    test_run_simulator
     test_scan_sequence
     test_scan_simulator
     test_training
@@ -137,12 +143,17 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} ${PROJECT_NAME}_core yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)
   endforeach()
+  find_package(rostest REQUIRED)
+  add_rostest(test/rostest/bag_playback.test)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(test/rostest)
   catkin_add_gtest(test_bag_reader test/unit/test_bag_reader.cpp)
   target_include_directories(test_bag_reader SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bag_reader ${PROJECT_NAME}_ros ${catkin_LIBRARIES} GTest::gtest_main)
   # The tools as a user runs them: --help, exit codes, errors naming the file, no partial output.
   catkin_add_gtest(test_tools test/unit/test_tools.cpp)
-  target_compile_definitions(test_tools PRIVATE TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_compile_definitions(test_tools PRIVATE TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}"
+    PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_tools ${PROJECT_NAME}_core GTest::gtest_main)
   add_dependencies(test_tools ${SEMANTIC_PLACES_TOOLS})
 endif()

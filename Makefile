@@ -15,7 +15,7 @@ SETUP    := source $(WS)/devel/setup.bash
 TEST_ENV := ROS_MASTER_URI=http://127.0.0.1:11611 ROS_IP=127.0.0.1 ROS_HOME=$(WS)/ros_home \
             ROS_LOG_DIR=$(WS)/ros_home/log SEMANTIC_PLACES_DATA=$(DATA)
 
-.PHONY: all deps link-package build test checks demo bench models clean help
+.PHONY: all deps link-package build test checks demo bench models test-data clean help
 
 all: build
 
@@ -26,6 +26,7 @@ help:
 	@echo "make demo   - generate a building, train a classifier on it, evaluate it (data the package owns)"
 	@echo "make bench  - benchmarks (tables on stdout, JSON in bench_results/)"
 	@echo "make models - retrain the shipped default models in models/ from generated buildings"
+	@echo "make test-data - regenerate the small simulated bag in test/data/ used by the rostests"
 
 deps:
 	@bash dev/install_deps.sh
@@ -61,6 +62,9 @@ demo: deps build
 
 models: deps build
 	$(SETUP) && bash dev/train_models.sh
+
+test-data: deps build
+	$(SETUP) && bash dev/make_test_data.sh
 
 bench: deps build
 	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/bench.sh $(CURDIR)/bench_results

@@ -18,6 +18,7 @@
   <depend>nav_msgs</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
+  <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>tf2_msgs</depend>

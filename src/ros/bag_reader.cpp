@@ -1,19 +1,34 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <semantic_places/PlaceClassification.h>
 #include <semantic_places/ros/bag_reader.h>
 #include <sensor_msgs/LaserScan.h>
 
 #include <exception>
+#include <map>
 
 namespace semantic_places
 {
 bool readScansFromBag(const std::string& path, const std::string& topic, std::vector<StampedScan>* scans,
-                      std::string* error)
+                      std::string* error, const std::string& label_topic)
 {
   scans->clear();
   try
   {
     rosbag::Bag bag(path, rosbag::bagmode::Read);
+    std::map<ros::Time, std::string> labels;
+    if (!label_topic.empty())
+    {
+      rosbag::View label_view(bag, rosbag::TopicQuery(label_topic));
+      for (const rosbag::MessageInstance& m : label_view)
+      {
+        const auto msg = m.instantiate<semantic_places::PlaceClassification>();
+        if (msg && msg->raw_label >= 0 && static_cast<std::size_t>(msg->raw_label) < msg->class_names.size())
+        {
+          labels[msg->header.stamp] = msg->class_names[static_cast<std::size_t>(msg->raw_label)];
+        }
+      }
+    }
     std::unique_ptr<rosbag::View> view;
     if (topic.empty())
     {
@@ -38,6 +53,11 @@ bool readScansFromBag(const std::string& path, const std::string& topic, std::ve
       s.scan.range_min = msg->range_min;
       s.scan.range_max = msg->range_max;
       s.scan.ranges = msg->ranges;
+      const auto label = labels.find(msg->header.stamp);
+      if (label != labels.end())
+      {
+        s.label = label->second;
+      }
       scans->push_back(std::move(s));
     }
   }

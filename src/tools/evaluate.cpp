@@ -71,8 +71,12 @@ int main(int argc, char** argv)
                  "scans simulated on labelled maps with the model's scanner (--maps).");
   args.option("model", "MODEL.yaml", "model written by train", "", false, true);
   args.option("scans", "S.jsonl", "labelled scan sequences (*.scans.jsonl)", "", true);
-  args.option("bag", "B.bag", "ROS bags with sensor_msgs/LaserScan (unlabelled: predictions are counted)", "", true);
+  args.option("bag", "B.bag", "ROS bags with sensor_msgs/LaserScan (and ground truth on --label-topic)", "", true);
   args.option("topic", "TOPIC", "scan topic in the bags (default: every LaserScan topic)");
+  args.option("label-topic", "TOPIC",
+              "ground-truth semantic_places/PlaceClassification topic in the bags ('' for none: predictions are "
+              "only counted)",
+              "/ground_truth/place");
   args.option("maps", "MAP.yaml", "labelled maps to simulate scans in", "", true);
   args.option("samples", "N", "scans to simulate per map (--maps)", "2000");
   args.option("seed", "N", "seed of the simulation (--maps)", "1");
@@ -134,13 +138,13 @@ int main(int argc, char** argv)
   for (const auto& path : bags)
   {
     std::vector<StampedScan> scans;
-    if (!readScansFromBag(path, args.get("topic"), &scans, &err))
+    if (!readScansFromBag(path, args.get("topic"), &scans, &err, args.get("label-topic")))
     {
       return bad(err);
     }
     for (const auto& s : scans)
     {
-      evaluateScan(clf, class_map, s.scan, UNLABELLED_CLASS, &c);
+      evaluateScan(clf, class_map, s.scan, s.label, &c);
     }
   }
   for (std::size_t m = 0; m < maps.size(); ++m)

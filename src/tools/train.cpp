@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "semantic_places/core/atomic_file.h"
 #include "semantic_places/core/decision_list.h"
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/place_model.h"
@@ -83,6 +84,9 @@ int main(int argc, char** argv)
   args.option("validation-fraction", "F", "share of each class held out to choose T, the order and calibration",
               "0.25");
   args.option("threads", "N", "worker threads", "2");
+  args.option("dump-features", "F.csv",
+              "also write the examples as CSV (a 'label' column, then one column per feature), e.g. for "
+              "bench_boosting --csv");
   args.option("note", "TEXT", "free text recorded in the model's training section (e.g. how the maps were made)");
   int code = 0;
   if (!args.parse(argc, argv, &code))
@@ -235,6 +239,33 @@ int main(int argc, char** argv)
       return bad(scan_files[i] + ": " + err);
     }
     std::cout << "  " << scan_files[i] << ": " << data.size() - before << " labelled real scans" << std::endl;
+  }
+  if (args.has("dump-features"))
+  {
+    std::ostringstream csv;
+    csv.precision(9);
+    csv << "label";
+    for (const auto& name : data.feature_names)
+    {
+      csv << "," << name;
+    }
+    csv << "\n";
+    for (std::size_t i = 0; i < data.size(); ++i)
+    {
+      csv << data.class_names[static_cast<std::size_t>(data.labels[i])];
+      const float* x = data.row(i);
+      for (std::size_t f = 0; f < data.numFeatures(); ++f)
+      {
+        csv << "," << x[f];
+      }
+      csv << "\n";
+    }
+    if (!writeFileAtomic(args.get("dump-features"), csv.str(), &err))
+    {
+      std::cerr << "train: error: " << err << "\n";
+      return tools::EXIT_FAILURE_OTHER;
+    }
+    std::cout << "train: wrote " << data.size() << " examples to " << args.get("dump-features") << std::endl;
   }
   std::vector<std::size_t> per_class(data.class_names.size(), 0);
   for (int l : data.labels)

@@ -138,4 +138,46 @@ TEST(Tools, CorruptModelIsRefusedWithTheFileNamed)
   EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
 }
 
+TEST(Tools, ShippedBagAndItsSideCarGiveTheSameEvaluation)
+{
+  // The committed run (make test-data) holds the same scans twice: in the bag (float32 LaserScan + ground truth on
+  // /ground_truth/place) and in the *.scans.jsonl side-car. Offline tools must see identical data in both.
+  const std::string data = std::string(PACKAGE_DIR) + "/test/data/sim_run";
+  const std::string model = std::string(PACKAGE_DIR) + "/models/laser_360.yaml";
+  const std::string cm = " --class-map office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room --json";
+  const Result bag = run("evaluate", "--model " + model + " --bag " + data + ".bag" + cm);
+  const Result jsonl = run("evaluate", "--model " + model + " --scans " + data + ".scans.jsonl" + cm);
+  ASSERT_EQ(bag.code, 0) << bag.output;
+  ASSERT_EQ(jsonl.code, 0) << jsonl.output;
+  const auto jb = nlohmann::json::parse(bag.output);
+  const auto js = nlohmann::json::parse(jsonl.output);
+  EXPECT_EQ(jb["n"].get<int>(), 600);
+  EXPECT_EQ(jb["confusion"], js["confusion"]);
+  EXPECT_EQ(jb["skipped"]["unlabelled"].get<int>(), 0) << "every scan of the bag has its ground truth";
+  // The shipped model on a run through a generated building (not one it was trained on).
+  EXPECT_GT(jb["accuracy"].get<double>(), 0.8);
+}
+
+TEST(Tools, SimulateRunWritesBagAndSideCarOrNothing)
+{
+  const std::string dir = testing::TempDir() + "tools_simrun";
+  ASSERT_EQ(run("generate_world", "--seed 5 --style office_corridor --out " + dir + "/world").code, 0);
+  const std::string bag = dir + "/run.bag";
+  const Result r = run("simulate_run", "--world " + dir + "/world --out " + bag + " --duration 5 --seed 2 --camera");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(exists(bag));
+  EXPECT_TRUE(exists(dir + "/run.scans.jsonl"));
+  const Result e = run("evaluate", "--model " + std::string(PACKAGE_DIR) + "/models/laser_360.yaml --bag " + bag +
+                                       " --class-map office=room,kitchen=room,toilet=room,lab=room,meeting=room,"
+                                       "printer=room --json");
+  ASSERT_EQ(e.code, 0) << e.output;
+  EXPECT_EQ(nlohmann::json::parse(e.output)["n"].get<int>(), 50) << "5 s at 10 Hz";
+
+  const std::string bad = dir + "/bad.bag";
+  const Result b = run("simulate_run", "--world /nonexistent/world --out " + bad + " --duration 5");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.output.find("/nonexistent/world"), std::string::npos) << b.output;
+  EXPECT_FALSE(exists(bad));
+}
+
 }  // namespace

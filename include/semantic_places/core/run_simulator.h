@@ -14,10 +14,12 @@
  * it has at least the clearance the A* route had there (capped at preferred_clearance, never below the inflation).
  * A unicycle controller follows the polyline: a carrot at `lookahead` along the path (stopping at sharp vertices),
  * speeds limited by max_linear_speed / max_angular_speed, accelerations by the limits, slowing down so that it
- * reaches sharp vertices and the goal almost stopped (v <= sqrt(v_vertex^2 + 2 a d)), turning on the spot when
- * the heading error exceeds 45 degrees. At a goal it stops with stop_probability for stop_duration, and may turn to
- * a random heading; it also pauses at random while driving (transit_stop_rate). Exact unicycle integration at
- * control_rate; sensor samples take the pose at their own stamp.
+ * reaches sharp vertices and the goal almost stopped (v <= sqrt(v_vertex^2 + 2 a d)), driving slower the larger
+ * the heading error and turning on the spot beyond 0.5 rad. A safety check brakes whenever the points within the
+ * braking distance ahead come closer than robot_radius + 3 cm to an obstacle (and closer than the robot is), so the
+ * body never touches anything even where a route squeezes through a half-open door. At a goal it stops with
+ * stop_probability for stop_duration, and may turn to a random heading; it also pauses at random while driving
+ * (transit_stop_rate). Exact unicycle integration at control_rate; sensor samples take the pose at their own stamp.
  *
  * Odometry. The odometry motion model of Thrun, Burgard and Fox, Probabilistic Robotics (2005), Table 5.6
  * (sample_motion_model_odometry: rot1, trans, rot2, alpha1..alpha4), applied to the true motion between successive
@@ -87,34 +89,34 @@ struct PathPoint
 /// How the robot moves (see the file comment).
 struct MotionConfig
 {
-  double robot_radius = 0.2;           ///< m, footprint radius: the driven path keeps this clearance
-  double planning_margin = 0.1;        ///< m, added to robot_radius for planning (allows for tracking error)
-  double preferred_clearance = 0.6;    ///< m, routes are pulled towards this clearance where there is room
-  double clearance_weight = 2.0;       ///< cost weight of clearance below preferred_clearance (0 = shortest)
-  int planning_stride = 2;             ///< planner node every N map cells (>= 1)
-  double max_linear_speed = 0.5;       ///< m/s
-  double max_angular_speed = 0.8;      ///< rad/s
-  double linear_acceleration = 0.5;    ///< m/s^2, also the braking limit
-  double angular_acceleration = 1.5;   ///< rad/s^2
-  double lookahead = 0.5;              ///< m, carrot distance along the route
-  double goal_tolerance = 0.15;        ///< m, a goal is reached within this distance
-  double control_rate = 50.0;          ///< Hz, controller rate and integration step
-  double goal_locality = 15.0;         ///< m, goal rooms are drawn with weight exp(-distance / goal_locality)
-  double corridor_goal_probability = 0.15;  ///< chance that the next goal is in the corridor (room 0)
-  double stop_probability = 0.6;            ///< chance to stop at a reached goal
-  WorldRange stop_duration{2.0, 6.0};       ///< s, uniform
-  double turn_probability = 0.5;            ///< chance to turn on the spot to a random heading at a goal
-  double transit_stop_rate = 0.01;          ///< 1/s, rate of short pauses while driving (Poisson)
+  double robot_radius = 0.2;                   ///< m, footprint radius: the driven path keeps this clearance
+  double planning_margin = 0.1;                ///< m, added to robot_radius for planning (allows for tracking error)
+  double preferred_clearance = 0.6;            ///< m, routes are pulled towards this clearance where there is room
+  double clearance_weight = 2.0;               ///< cost weight of clearance below preferred_clearance (0 = shortest)
+  int planning_stride = 2;                     ///< planner node every N map cells (>= 1)
+  double max_linear_speed = 0.5;               ///< m/s
+  double max_angular_speed = 0.8;              ///< rad/s
+  double linear_acceleration = 0.5;            ///< m/s^2, also the braking limit
+  double angular_acceleration = 1.5;           ///< rad/s^2
+  double lookahead = 0.5;                      ///< m, carrot distance along the route
+  double goal_tolerance = 0.15;                ///< m, a goal is reached within this distance
+  double control_rate = 50.0;                  ///< Hz, controller rate and integration step
+  double goal_locality = 8.0;                  ///< m, goal rooms are drawn with weight exp(-distance / goal_locality)
+  double corridor_goal_probability = 0.15;     ///< chance that the next goal is in the corridor (room 0)
+  double stop_probability = 0.6;               ///< chance to stop at a reached goal
+  WorldRange stop_duration{2.0, 6.0};          ///< s, uniform
+  double turn_probability = 0.5;               ///< chance to turn on the spot to a random heading at a goal
+  double transit_stop_rate = 0.01;             ///< 1/s, rate of short pauses while driving (Poisson)
   WorldRange transit_stop_duration{1.0, 3.0};  ///< s, uniform
 };
 
 /// Odometry noise (Probabilistic Robotics Table 5.6 with variances linear in the increments, see the file comment).
 struct OdometryNoiseConfig
 {
-  double alpha1 = 1.0e-3;  ///< rad^2 per rad: rotation noise from rotation (sigma 4.5 deg per full turn)
-  double alpha2 = 5.0e-4;  ///< rad^2 per m: rotation noise from translation (sigma 4 deg per 10 m)
-  double alpha3 = 1.0e-3;  ///< m^2 per m: translation noise from translation (sigma 0.1 m per 10 m)
-  double alpha4 = 1.0e-4;  ///< m^2 per rad: translation noise from rotation
+  double alpha1 = 5.0e-4;         ///< rad^2 per rad: rotation noise from rotation (sigma 3.2 deg per full turn)
+  double alpha2 = 2.0e-4;         ///< rad^2 per m: rotation noise from translation (heading sigma 3.6 deg per 10 m)
+  double alpha3 = 4.0e-4;         ///< m^2 per m: translation noise from translation (sigma 6 cm per 10 m)
+  double alpha4 = 5.0e-5;         ///< m^2 per rad: translation noise from rotation (sigma 1.8 cm per full turn)
   double translation_bias = 0.0;  ///< systematic relative error of measured translation (0.01: reads 1 % long)
   double rotation_bias = 0.0;     ///< systematic relative error of measured rotation
 };
@@ -131,20 +133,21 @@ struct CameraMount
 /// Simulated object detector.
 struct CameraConfig
 {
-  double rate = 5.0;                  ///< Hz
-  double fov = 1.0471975511965976;    ///< rad, horizontal field of view (60 deg)
+  double rate = 5.0;                         ///< Hz
+  double fov = 1.0471975511965976;           ///< rad, horizontal field of view (60 deg)
   double vertical_fov = 0.7853981633974483;  ///< rad, vertical field of view (45 deg)
-  double min_range = 0.3;             ///< m, horizontal distance
-  double max_range = 6.0;             ///< m
-  double miss_rate = 0.1;             ///< probability that a visible object is not reported
-  double false_alarm_rate = 0.05;     ///< expected false alarms per frame (Poisson)
-  double bearing_noise = 0.02;        ///< rad, Gaussian sigma
-  double range_noise = 0.05;          ///< m, Gaussian sigma (plus range_noise_fraction * range)
+  double min_range = 0.3;                    ///< m, horizontal distance
+  double max_range = 6.0;                    ///< m
+  double miss_rate = 0.1;                    ///< probability that a visible object is not reported
+  double false_alarm_rate = 0.05;            ///< expected false alarms per frame (Poisson)
+  double bearing_noise = 0.02;               ///< rad, Gaussian sigma
+  double range_noise = 0.05;                 ///< m, Gaussian sigma (plus range_noise_fraction * range)
   double range_noise_fraction = 0.02;
-  double score_mean = 0.85;           ///< score of a true detection: Gaussian, clipped to [0.01, 1]
+  double score_mean = 0.85;  ///< score of a true detection: Gaussian, clipped to [0.01, 1]
   double score_sigma = 0.1;
   double false_alarm_score_mean = 0.45;  ///< score of a false alarm
-  double occlusion_tolerance = 0.3;   ///< m, the last part of the line of sight (the object's own support) is not checked
+  double occlusion_tolerance =
+      0.3;  ///< m, the last part of the line of sight (the object's own support) is not checked
   std::vector<std::string> false_alarm_types;  ///< types of false alarms; empty = the world's object types
 };
 
@@ -152,26 +155,26 @@ struct CameraConfig
 /// z forward, x right, y down).
 struct DepthCameraConfig
 {
-  double rate = 2.0;   ///< Hz
-  int width = 320;     ///< pixels
-  int height = 240;    ///< pixels
-  double fx = 285.0;   ///< px (Kinect v1 at 320 x 240: ~58 deg horizontal field of view)
+  double rate = 2.0;  ///< Hz
+  int width = 320;    ///< pixels
+  int height = 240;   ///< pixels
+  double fx = 285.0;  ///< px (Kinect v1 at 320 x 240: ~58 deg horizontal field of view)
   double fy = 285.0;
-  double cx = 159.5;   ///< px
+  double cx = 159.5;  ///< px
   double cy = 119.5;
-  double min_depth = 0.5;            ///< m, optical z; closer returns are NaN
-  double max_depth = 4.5;            ///< m, optical z; farther returns are NaN
-  double noise_coefficient = 1.5e-3; ///< sigma_z = noise_coefficient * z^2 (m)
-  double dropout = 0.01;             ///< probability of a random missing return
+  double min_depth = 0.5;                     ///< m, optical z; closer returns are NaN
+  double max_depth = 4.5;                     ///< m, optical z; farther returns are NaN
+  double noise_coefficient = 1.5e-3;          ///< sigma_z = noise_coefficient * z^2 (m)
+  double dropout = 0.01;                      ///< probability of a random missing return
   double max_incidence = 1.3089969389957472;  ///< rad (75 deg); returns at a more grazing incidence are NaN
 };
 
 /// Heights of the 2D world extruded to 3D (ExtrudedWorld).
 struct ExtrusionConfig
 {
-  double wall_height = 2.8;          ///< m, walls, unknown cells and the ceiling
-  double door_height = 2.05;         ///< m, door leaves and the underside of the lintel over a doorway
-  double table_top_thickness = 0.04; ///< m, tables are occupied in the map only at their legs
+  double wall_height = 2.8;           ///< m, walls, unknown cells and the ceiling
+  double door_height = 2.05;          ///< m, door leaves and the underside of the lintel over a doorway
+  double table_top_thickness = 0.04;  ///< m, tables are occupied in the map only at their legs
 };
 
 /// Everything a run is made of. The defaults: 10 minutes, laser 10 Hz, odometry 20 Hz, a 360 deg / 360 beam /
@@ -181,19 +184,19 @@ struct RunConfig
 {
   RunConfig();
 
-  double duration = 600.0;    ///< s of simulated time
-  double start_time = 1000.0; ///< s, stamp of the first sample (a fixed epoch, so bags are reproducible)
+  double duration = 600.0;     ///< s of simulated time
+  double start_time = 1000.0;  ///< s, stamp of the first sample (a fixed epoch, so bags are reproducible)
   uint64_t seed = 1;
-  double scan_rate = 10.0;    ///< Hz
-  double odom_rate = 20.0;    ///< Hz
+  double scan_rate = 10.0;      ///< Hz
+  double odom_rate = 20.0;      ///< Hz
   ScanSimulatorConfig scanner;  ///< laser geometry, noise, no-return encoding and mounting (x, y, yaw)
-  double laser_z = 0.3;       ///< m, laser height (for the tf only; the scan plane is the 2D map)
+  double laser_z = 0.3;         ///< m, laser height (for the tf only; the scan plane is the 2D map)
   MotionConfig motion;
   OdometryNoiseConfig odometry;
-  bool camera = false;        ///< produce object detections
+  bool camera = false;  ///< produce object detections
   CameraMount camera_mount;
   CameraConfig camera_config;
-  bool depth = false;         ///< produce depth clouds (--kinect)
+  bool depth = false;  ///< produce depth clouds (--kinect)
   DepthCameraConfig depth_config;
   ExtrusionConfig extrusion;
   bool has_start_pose = false;  ///< start at start_pose instead of a random corridor pose
@@ -244,11 +247,11 @@ private:
 /// One odometry sample (at odom_rate).
 struct OdometrySample
 {
-  double t = 0.0;    ///< s, absolute stamp (start_time + k / odom_rate)
-  Pose2D odom;       ///< odometry pose in the odom frame
+  double t = 0.0;                 ///< s, absolute stamp (start_time + k / odom_rate)
+  Pose2D odom;                    ///< odometry pose in the odom frame
   double linear_velocity = 0.0;   ///< m/s, measured (with the translation bias), base_link x
   double angular_velocity = 0.0;  ///< rad/s, measured (with the rotation bias)
-  Pose2D truth;      ///< true pose in the map frame
+  Pose2D truth;                   ///< true pose in the map frame
 };
 
 /// One laser scan (at scan_rate) with its ground truth.
@@ -256,11 +259,11 @@ struct ScanSample
 {
   double t = 0.0;
   LaserScan scan;
-  Pose2D truth;      ///< true robot pose (map frame)
-  Pose2D odom;       ///< odometry at the same instant
-  int class_id = 0;  ///< class of the labels cell under the robot centre (0 = unlabelled)
-  std::string label; ///< its name, "unlabelled" for 0
-  int room_id = -1;  ///< room whose interior contains the robot (0 = corridor), -1 in a doorway
+  Pose2D truth;       ///< true robot pose (map frame)
+  Pose2D odom;        ///< odometry at the same instant
+  int class_id = 0;   ///< class of the labels cell under the robot centre (0 = unlabelled)
+  std::string label;  ///< its name, "unlabelled" for 0
+  int room_id = -1;   ///< room whose interior contains the robot (0 = corridor), -1 in a doorway
 };
 
 /// One simulated detection.
@@ -364,14 +367,19 @@ private:
   };
   struct Leaf
   {
-    double x0, y0, x1, y1;  ///< hinge and tip
-    double nx, ny;          ///< unit normal
+    double x0 = 0.0;  ///< hinge
+    double y0 = 0.0;
+    double x1 = 0.0;  ///< tip
+    double y1 = 0.0;
+    double nx = 0.0;  ///< unit normal
+    double ny = 0.0;
   };
   struct Event
   {
-    double t0, t1;    ///< horizontal distance range (a leaf: t0 == t1)
-    const Spans* spans;  ///< null for a leaf
-    double cos_h;     ///< |cos| between the horizontal ray direction and the surface normal of the entry face
+    double t0 = 0.0;               ///< horizontal distance where the ray enters the cell (a leaf: the hit)
+    double t1 = 0.0;               ///< where it leaves it (a leaf: t0)
+    const Spans* spans = nullptr;  ///< null for a leaf
+    double cos_h = 1.0;            ///< |cos| between the horizontal ray direction and the normal of the entry face
   };
 
   ExtrusionConfig config_;
@@ -382,6 +390,7 @@ private:
   double origin_y_ = 0.0;
   std::vector<Spans> spans_;  ///< index j * width_ + i, j counted upwards from the bottom row
   std::vector<Leaf> leaves_;
+  Spans outside_;  ///< what lies outside the grid: an unbounded wall
 
   void marchColumn(double x, double y, double dx, double dy, double t_max, std::vector<Event>* events) const;
 };
@@ -397,15 +406,16 @@ void doorLeafSegment(const World& world, const WorldDoor& door, PathPoint* hinge
 /// Totals of a run (RunSimulator::statistics()).
 struct RunStatistics
 {
-  double distance = 0.0;           ///< m driven (true)
-  double rotation = 0.0;           ///< rad turned (true, absolute)
-  double stationary_time = 0.0;    ///< s with zero velocity
-  int stops = 0;                   ///< stops at goals and pauses in transit
+  double distance = 0.0;         ///< m driven (true)
+  double rotation = 0.0;         ///< rad turned (true, absolute)
+  double stationary_time = 0.0;  ///< s with zero velocity
+  int stops = 0;                 ///< stops at goals and pauses in transit
   int goals_reached = 0;
-  int goals_abandoned = 0;         ///< no route, or not reached in time
-  int room_changes = 0;            ///< transitions between room interiors (through doorways)
-  std::set<int> rooms_visited;     ///< room ids whose interior the robot entered (0 = corridor)
-  double min_clearance = 0.0;      ///< m, smallest clearance of the robot centre over the run
+  int goals_abandoned = 0;      ///< no route, or not reached in time
+  int room_changes = 0;         ///< transitions between room interiors (through doorways)
+  int safety_brakes = 0;        ///< control steps in which the safety check braked
+  std::set<int> rooms_visited;  ///< room ids whose interior the robot entered (0 = corridor)
+  double min_clearance = 0.0;   ///< m, smallest clearance of the robot centre over the run
   std::size_t scans = 0;
   std::size_t odometry = 0;
   std::size_t camera_frames = 0;
@@ -453,7 +463,9 @@ public:
     return start_;
   }
 
-  /// Clearance (m) of the robot centre at (x, y): ScanSimulator::clearance().
+  /// Clearance (m) of the point (x, y): its Euclidean distance to the nearest occupied or unknown cell (as a
+  /// square; the nearest of the ones found for its cell and the 8 neighbours by the distance transform); 0 inside a
+  /// blocked cell and outside the map. Continuous in (x, y), unlike the per-cell ScanSimulator::clearance().
   double clearance(double x, double y) const;
   /// True when the robot centre may be at (x, y) by the planner's rule (clearance >= robot_radius + margin).
   bool traversable(double x, double y) const;
@@ -497,7 +509,8 @@ private:
   std::vector<std::vector<int>> room_goal_nodes_;  ///< per room id: candidate goal nodes in component_
   std::vector<PathPoint> room_centres_;
   std::vector<std::string> false_alarm_types_;
-  std::vector<int16_t> room_grid_;  ///< room id per map cell (row-major, as World::labels), -1 outside interiors
+  std::vector<int16_t> room_grid_;    ///< room id per map cell (row-major, as World::labels), -1 outside interiors
+  std::vector<int> nearest_blocked_;  ///< per map cell (row-major): index of the nearest blocked cell, -1 if none
 
   int nearestNode(double x, double y, double radius) const;
   bool segmentClear(double x0, double y0, double x1, double y1, double min_clearance) const;

@@ -18,14 +18,19 @@ struct StampedScan
   double stamp = 0.0;
   std::string frame_id;
   LaserScan scan;
+  /// Ground-truth place (semantic_places/PlaceClassification on the label topic, same stamp), or "unlabelled".
+  std::string label = "unlabelled";
 };
 
 /**
  * Reads every sensor_msgs/LaserScan on @p topic (or on any topic of that type when @p topic is empty), in bag
- * order. Returns false with a message naming the file when the bag cannot be opened or read, or holds no scan.
+ * order. When @p label_topic is not empty, each scan takes the ground-truth class of the
+ * semantic_places/PlaceClassification on that topic with the same header stamp (as simulate_run records it on
+ * /ground_truth/place; the class is class_names[raw_label]). Returns false with a message naming the file when the
+ * bag cannot be opened or read, or holds no scan.
  */
 bool readScansFromBag(const std::string& path, const std::string& topic, std::vector<StampedScan>* scans,
-                      std::string* error);
+                      std::string* error, const std::string& label_topic = "");
 
 }  // namespace semantic_places
 

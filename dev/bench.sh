@@ -7,8 +7,21 @@ mkdir -p "$out"
 echo "== feature extraction (per scan) =="
 rosrun semantic_places bench_features --json "$out/features.json"
 echo
-echo "== boosting: our trainer vs OpenCV cv::ml::Boost on identical data =="
+echo "== boosting: our trainer vs OpenCV cv::ml::Boost on identical data (synthetic, F = 150) =="
 rosrun semantic_places bench_boosting --json "$out/boosting.json" ${BENCH_BOOSTING_ARGS:-}
+echo
+data=${SEMANTIC_PLACES_DATA:-../shared/data}
+if [ -d "$data/maps" ]; then
+  echo "== boosting on real features: 51,334 scans simulated in the shared labelled maps (38,501 train), corridor vs rest =="
+  rooms="office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room,stairs=corridor"
+  rosrun semantic_places train --maps "$data"/maps/*/map.yaml --class-map "$rooms" --fov 180 --beams 180 \
+    --samples 51334 --rounds 1 --dump-features "$out/real_features.csv" --out "$out/unused_model.yaml" >/dev/null
+  rosrun semantic_places bench_boosting --csv "$out/real_features.csv" --positive corridor \
+    --json "$out/boosting_real.json" ${BENCH_BOOSTING_ARGS:-}
+  rm -f "$out/real_features.csv" "$out/unused_model.yaml"
+else
+  echo "(no $data/maps: skipping the boosting benchmark on real-map features)"
+fi
 echo
 echo "== whole pipeline per scan with the shipped 180-degree model =="
 rosrun semantic_places bench_pipeline --model "$(rospack find semantic_places)/models/laser_180.yaml" --json "$out/pipeline.json"

@@ -248,6 +248,9 @@ bool loadCsv(const std::string& path, const std::string& positive_name, Dataset*
     }
   }
   d.class_names = {"negative", "positive"};
+  // Dataset::add() appends numFeatures() values, so the names must be in place before the first row.
+  train->feature_names = test->feature_names = d.feature_names;
+  train->class_names = test->class_names = d.class_names;
   std::string positive = positive_name;
   std::vector<float> x(d.feature_names.size());
   std::size_t row = 0;
@@ -286,8 +289,6 @@ bool loadCsv(const std::string& path, const std::string& positive_name, Dataset*
     (row % 4 == 3 ? test : train)->add(x.data(), label == positive ? 1 : 0);
     ++row;
   }
-  train->feature_names = test->feature_names = d.feature_names;
-  train->class_names = test->class_names = d.class_names;
   *positive_used = positive;
   return train->size() > 0 && test->size() > 0;
 }

@@ -15,7 +15,7 @@ defaults:
   margin: 1.0                   # m, unknown border around the building in the map
   resolution: 0.05              # m per cell
   outside_unknown: true         # outside cells are unknown (205) in map.png; false: occupied (0)
-  corridor_width: [1.8, 2.4]    # m, wall centre to wall centre
+  corridor_width: [1.6, 3.0]    # m, wall centre to wall centre (real maps: 1.4-2.8 m; generator_gap.md)
   wing_depth: [13.0, 16.0]      # m, facade to facade depth of a wing (l_shape, t_junction)
   room_width: [3.0, 5.5]        # m, room extent along its corridor
   room_depth: [4.0, 6.5]        # m, room extent away from the corridor; deeper blocks get a second row of rooms
@@ -35,6 +35,20 @@ defaults:
   neighbour_door_probability: 0.1  # chance of an extra door between two adjacent rooms
   clutter_density: 0.35         # fraction of a room's wall length lined with furniture
   chair_probability: 0.8        # chance of a chair at each desk / bench / table place
+  chair_radius: [0.06, 0.12]    # m, a chair at laser height: its column / base, not the seat
+  # Realism of walls and corridors (dev/experiments/generator_gap.md: measured against real Intel scans and scans
+  # simulated in real maps). Piers, door niches and see-through desks are available but off: they did not help.
+  wall_roughness: 0.3           # fraction of free wall faces covered by small bumps (skirting, radiators, frames)
+  wall_bump_length: [0.05, 0.3] # m, bump extent along the wall
+  wall_bump_depth: [0.05, 0.1]  # m, bump extent away from the wall
+  corridor_pier_density: 0.0    # wall piers / columns per metre of corridor wall face
+  corridor_pier_width: [0.3, 1.0]  # m, along the wall
+  corridor_pier_depth: [0.1, 0.5]  # m, into the corridor
+  door_recess_probability: 0.0  # chance that a corridor door sits in a niche between two piers
+  door_recess_depth: [0.2, 0.5] # m
+  door_recess_width: [0.2, 0.6] # m, each flanking pier along the wall
+  desk_legs_probability: 0.0    # chance that a desk / bench is drawn as legs (+ pedestal), see-through at laser height
+  pedestal_probability: 0.5     # chance of a drawer pedestal under such a desk
 
   # Room types: class name (office, kitchen, toilet, lab, meeting, printer, stairs, room) -> settings.
   #   weight: relative frequency among the types whose area range fits a room
@@ -131,6 +145,8 @@ defaults:
   corridor_objects:
     fire_extinguisher: {placement: wall, probability: 0.8, max_count: 3, z: 0.5, width: 0.2, depth: 0.2}
     plant: {placement: floor_wall, probability: 0.5, max_count: 3, z: 0.5, width: 0.4, depth: 0.4}
+    cabinet: {placement: floor_wall, probability: 0.8, max_count: 30, z: 0.6, width: 1.0, depth: 0.45}
+    shelf: {placement: floor_wall, probability: 0.6, max_count: 20, z: 0.9, width: 1.2, depth: 0.35}
 
 styles:
   office_corridor:

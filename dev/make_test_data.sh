@@ -7,6 +7,6 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 rosrun semantic_places generate_world --seed 1 --out "$work/world"
 mkdir -p "$root/test/data"
-rosrun semantic_places simulate_run --world "$work/world" --out "$root/test/data/sim_run.bag" --duration 60 --seed 11 \
+rosrun semantic_places simulate_run --world "$work/world" --out "$root/test/data/sim_run.bag" --duration 60 --seed 20 \
   --camera --compression lz4
 ls -la "$root/test/data"

@@ -8,6 +8,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 rooms="office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room,stairs=corridor"
+# Styles as in dev/experiments/generator_gap.md (the realism settings live in config/world_styles.yaml defaults).
 styles=(loop office_corridor l_shape t_junction cluttered_loop loop office_corridor l_shape)
 maps=()
 for i in "${!styles[@]}"; do

@@ -266,13 +266,13 @@ scanner:
   robot_radius: 0.34999999999999998
 training:
   note: "make models: generate_world seeds 1000-1007, styles loop office_corridor l_shape t_junction cluttered_loop loop office_corridor l_shape"
-  maps: /tmp/tmp.kFwr2EIdUn/world_1000/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1001/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1002/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1003/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1004/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1005/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1006/map.yaml,/tmp/tmp.kFwr2EIdUn/world_1007/map.yaml
+  maps: /tmp/tmp.oY1wVJQZ1Q/world_1000/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1001/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1002/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1003/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1004/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1005/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1006/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1007/map.yaml
   scans: ""
   class_map: kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room
   seed: 1
   examples: 38500
-  training_examples: 28877
-  validation_examples: 9623
+  training_examples: 28876
+  validation_examples: 9624
   order_selection: heuristic
   weak_classifiers: interval
   histogram_bins: 0
@@ -283,832 +283,899 @@ training:
   clutter_realisations: 1
   dropout: 0
   exclude_features: ""
-  validation_accuracy: 0.992102
+  validation_accuracy: 0.986908
 decision_list:
   order: [corridor, room, doorway]
   stages:
     - positive: corridor
       negatives: [room, doorway]
-      calibration: {a: 0.36048189599712227, b: -0.3598193957706403}
-      rounds: 459
-      training_error: 0
-      validation_error: 0.004052790190169386
+      calibration: {a: 0.4888184229382878, b: -0.2413564249958513}
+      rounds: 471
+      training_error: 0.0008657708823936834
+      validation_error: 0.00841645885286783
       stumps:
-        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.17332684248685837, theta_hi: 0.7603666186332703, alpha: 1.23106843105769}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.07916666939854622, alpha: 0.8846522435572387}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.086327075958252, theta_hi: 11.277684211730957, alpha: 0.6927921330857745}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 1.4358655214309692, theta_hi: 4.559414625167847, alpha: 0.6253774558289056}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.003035626490600407, theta_hi: 0.00786810927093029, alpha: 0.4896096647527425}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8819444477558136, alpha: 0.5084550912775506}
-        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 22.814687728881836, alpha: 0.515532623348069}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.015277778264135122, theta_hi: 0.10972222313284874, alpha: 0.45940966459036653}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7958333194255829, alpha: 0.45150945936662595}
-        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.27294766902923584, theta_hi: 0.8441640436649323, alpha: 0.4626893311934566}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.8500581979751587, theta_hi: 5.201930284500122, alpha: 0.37891127658096413}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6845726072788239, theta_hi: 1.263891875743866, alpha: 0.36376283765319706}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.09583333507180214, alpha: 0.3460559173568823}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004438510164618492, alpha: 0.38504032344717787}
-        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.9035489559173584, theta_hi: 3.669188141822815, alpha: 0.3167010617536575}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9124999940395355, alpha: 0.32481678512128415}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8936822414398193, theta_hi: 2.8710665702819824, alpha: 0.38005327883341233}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 17.905098915100098, theta_hi: 24.64492893218994, alpha: 0.2889523668749479}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.6013559103012085, theta_hi: 3.4029442071914673, alpha: 0.2682407283953897}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.05821430683136, alpha: 0.26673167465079684}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003098058747127652, theta_hi: 0.008418929297477007, alpha: 0.32383502969125383}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9180555641651154, alpha: 0.3033187215339427}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.6747629046440125, alpha: 0.2670342475322525}
-        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.2794326965536415}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0007586717547383159, theta_hi: 0.0023162205470725894, alpha: 0.24622653461966434}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.11250000074505806, alpha: 0.237593045823585}
-        - {feature: 163, name: X1_max_range_fraction, kind: interval, polarity: 1, theta_lo: 0.009722222574055195, theta_hi: 0.031944445334374905, alpha: 0.24995730750640627}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7180555462837219, alpha: 0.2573982160953076}
-        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.10767070949077606, theta_hi: 0.5598069429397583, alpha: 0.2751024019248911}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.125398635864258, theta_hi: 57.49662208557129, alpha: 0.2474676458707936}
-        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.00010854817446670495, theta_hi: 0.010106611531227827, alpha: 0.2189225153923636}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.16527777910232544, alpha: 0.237226863894322}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.607434272766113, theta_hi: 37.664974212646484, alpha: 0.23312449980229039}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.2189740315079689, theta_hi: 0.5131438970565796, alpha: 0.2140800331326283}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.059981346130371, theta_hi: 6.152799129486084, alpha: 0.19767933321344688}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.10891943424940109, theta_hi: 0.1467164158821106, alpha: 0.1961898201896604}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.06597059965133667, theta_hi: 0.36405421793460846, alpha: 0.22720918087745356}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0733774900436401, theta_hi: 1.7715092301368713, alpha: 0.2063419701568132}
-        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00010337282583350316, theta_hi: 0.03294219262897968, alpha: 0.21576636967003474}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 1.6982241868972778, alpha: 0.21288428529271483}
-        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.059856656938791275, theta_hi: 0.14221762120723724, alpha: 0.26252769598937953}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7766821384429932, theta_hi: 1.1619587540626526, alpha: 0.2237356510537299}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.10891943424940109, theta_hi: 0.16259778290987015, alpha: 0.21020855389305315}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.08750000223517418, alpha: 0.23000323403543135}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.0032872528536245227, alpha: 0.24130446873468342}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.287979319691658, theta_hi: 3.1328660249710083, alpha: 0.22723764877488048}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.793002486228943, theta_hi: 8.503932476043701, alpha: 0.20599851118111243}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8347222208976746, alpha: 0.24235638211739158}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.7062112092971802, alpha: 0.21897448481733334}
-        - {feature: 121, name: B7_gaps_per_beam_thr_2.7, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.02361111156642437, alpha: 0.21699547155893206}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.384117841720581, theta_hi: 10.272385120391846, alpha: 0.19584342159738802}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.06250000186264515, alpha: 0.17031016327937518}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.2871557474136353, theta_hi: 3.3747750520706177, alpha: 0.19615757419200333}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0005164466274436563, theta_hi: 0.0027658777544274926, alpha: 0.18640670280565963}
-        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 0.0012344217975623906, theta_hi: 0.006270202342420816, alpha: 0.1878614952905424}
-        - {feature: 117, name: B7_gaps_per_beam_thr_2.1, kind: threshold, polarity: -1, theta: 0.006944444729015231, alpha: 0.17691629318802848}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: threshold, polarity: 1, theta: 0.01916689146310091, alpha: 0.18465101999479136}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.0012718437355943024, theta_hi: 0.009633314795792103, alpha: 0.18472812073547396}
-        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.610526084899902, theta_hi: 145.36883544921875, alpha: 0.20257206506772077}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7069444358348846, alpha: 0.1900491719517006}
-        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: 1, theta_lo: 0.04305555671453476, theta_hi: 0.08194444701075554, alpha: 0.18141752106429038}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18257980793714523, theta_hi: 0.203526072204113, alpha: 0.19423636041764294}
-        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 3.15389883518219, theta_hi: 3.480971336364746, alpha: 0.18679534065866046}
-        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.01593164261430502, theta_hi: 0.019175169058144093, alpha: 0.17785865984006854}
-        - {feature: 68, name: B4_std_diff_cut_2.55, kind: interval, polarity: 1, theta_lo: 0.09565888345241547, theta_hi: 0.14774705469608307, alpha: 0.17690594290527267}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.011763298884034157, alpha: 0.15923935016541715}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 31.583242416381836, theta_hi: 38.272138595581055, alpha: 0.1666144042583985}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.5515753030776978, theta_hi: 1.1657650470733643, alpha: 0.18374249869735487}
-        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.09583333507180214, alpha: 0.19574252236352896}
-        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.019689341075718403, theta_hi: 0.030486125499010086, alpha: 0.1718348413632883}
-        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.027689381502568722, theta_hi: 0.09709501266479492, alpha: 0.16686756806814923}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.016420084051787853, theta_hi: 0.08727661520242691, alpha: 0.17608050945949533}
-        - {feature: 56, name: B4_std_diff_cut_0.75, kind: threshold, polarity: 1, theta: 0.004949023947119713, alpha: 0.16226388287234936}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 2.0018045902252197, alpha: 0.1737270547539185}
-        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.006196727743372321, theta_hi: 0.018846692517399788, alpha: 0.18000578479789903}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.021017611026764, theta_hi: 1.7715092301368713, alpha: 0.1842878841246984}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 23.43126106262207, theta_hi: 34.356170654296875, alpha: 0.15622088179482274}
-        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.013641706202179193, theta_hi: 0.10444123670458794, alpha: 0.18093941775570122}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.0902777798473835, alpha: 0.1661376962582266}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 24.020862579345703, theta_hi: 59.403608322143555, alpha: 0.17800840394866252}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.1319444477558136, alpha: 0.16225203472288618}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.003229056717827916, theta_hi: 0.013505714479833841, alpha: 0.17181557620472632}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.0032872528536245227, alpha: 0.15084666852656034}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.836169719696045, theta_hi: 5.823733806610107, alpha: 0.17871012249190604}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.4212141036987305, theta_hi: 14.781405448913574, alpha: 0.14961009775520087}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9486111104488373, alpha: 0.1876807178831851}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.006078529404476285, theta_hi: 0.006895119324326515, alpha: 0.18601327775973434}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 8.722275733947754, theta_hi: 17.767560958862305, alpha: 0.16667099814162362}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08064444363117218, theta_hi: 0.22075650095939636, alpha: 0.1757404886659442}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.0832209587097168, theta_hi: 2.17792809009552, alpha: 0.15617434770070984}
-        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 0.007250083843246102, theta_hi: 0.036068493500351906, alpha: 0.14926476738596914}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 2.1984769105911255, theta_hi: 2.69575572013855, alpha: 0.17412394295903547}
-        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.011848885100334883, theta_hi: 0.02006463799625635, alpha: 0.15458415853159474}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.00034647305437829345, theta_hi: 0.009296983480453491, alpha: 0.1388538825742746}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.14027778059244156, alpha: 0.18255672882692747}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 21.57709503173828, theta_hi: 101.20806884765625, alpha: 0.16581471552716856}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8208333253860474, alpha: 0.20018269949440715}
-        - {feature: 118, name: B7_gaps_per_beam_thr_2.25, kind: threshold, polarity: -1, theta: 0.01805555634200573, alpha: 0.184459960652889}
-        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.021009007468819618, theta_hi: 0.07558364421129227, alpha: 0.15240677067214736}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005237915087491274, theta_hi: 0.007179002743214369, alpha: 0.15197291456834858}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.16029712557792664, theta_hi: 0.2979387938976288, alpha: 0.15106881301648994}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.2075416445732117, theta_hi: 1.8483409881591797, alpha: 0.13895691283361586}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.03721362352371216, theta_hi: 0.06412240490317345, alpha: 0.1474163600104199}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.06331177055835724, theta_hi: 0.084593266248703, alpha: 0.1507256144941259}
-        - {feature: 90, name: B4_std_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.25253407657146454, theta_hi: 0.3403412252664566, alpha: 0.1669344908846517}
-        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0009251916198991239, theta_hi: 0.0075646929908543825, alpha: 0.1478649270176576}
-        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.15372656285762787, theta_hi: 0.246473029255867, alpha: 0.15345981836825032}
-        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: -1, theta_lo: 0.010188033804297447, theta_hi: 0.018791125155985355, alpha: 0.149093981266426}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.00017022123211063445, theta_hi: 0.003104832721874118, alpha: 0.13905527114011487}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.1003354787826538, theta_hi: 1.6643391251564026, alpha: 0.15143530239582137}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006895119324326515, theta_hi: 0.009296983480453491, alpha: 0.16562765522221576}
-        - {feature: 57, name: B4_std_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.006649945862591267, alpha: 0.1455868212621334}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.0902777798473835, alpha: 0.15320815754334188}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 24.020862579345703, theta_hi: 57.49662208557129, alpha: 0.1685529064650087}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0006398886034730822, theta_hi: 0.0013888406101614237, alpha: 0.16647298718354805}
-        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.19660675525665283, theta_hi: 1.0005863308906555, alpha: 0.16425891158253064}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.14951907098293304, theta_hi: 0.9684172868728638, alpha: 0.15417442097497733}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.09583333507180214, alpha: 0.15303366944013375}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 1.5077193438628456e-05, theta_hi: 0.002009372226893902, alpha: 0.1397789537727695}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.9512044489383698, theta_hi: 1.8413223624229431, alpha: 0.14029790191819297}
-        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.009487982839345932, theta_hi: 0.014396174810826778, alpha: 0.14954441024689658}
-        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.015277778264135122, alpha: 0.1516362680874063}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9486111104488373, alpha: 0.17448317829473237}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6441499888896942, theta_hi: 1.1657650470733643, alpha: 0.17537616401609918}
-        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.020477277226746082, theta_hi: 0.03684365190565586, alpha: 0.15079873475527591}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.784722238779068, alpha: 0.1477368957047396}
-        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.181488037109375, theta_hi: 102.29175186157227, alpha: 0.1716484405170789}
-        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.024937033653259277, theta_hi: 0.030106335878372192, alpha: 0.157998102860972}
-        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.12853828817605972, theta_hi: 0.1774834766983986, alpha: 0.17167794807869305}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.036245958879590034, theta_hi: 0.2675585299730301, alpha: 0.1461641372801144}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.1069464422762394, theta_hi: 0.17813117057085037, alpha: 0.16191401864428387}
-        - {feature: 151, name: B7_gaps_per_beam_thr_7.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.006944444729015231, alpha: 0.14589338238529773}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.12916667014360428, alpha: 0.17188947544160554}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 2.0789037942886353, theta_hi: 3.3586617708206177, alpha: 0.15948430647704212}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.10972222313284874, alpha: 0.15029158237154}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.06331177055835724, theta_hi: 0.09313679859042168, alpha: 0.14122007722499128}
-        - {feature: 93, name: B4_std_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.26647037267684937, theta_hi: 0.48052750527858734, alpha: 0.14181323943703217}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 5.367278575897217, theta_hi: 16.628841400146484, alpha: 0.1435591754497252}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8208333253860474, alpha: 0.1523331295385099}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.11048929020762444, theta_hi: 0.26185551285743713, alpha: 0.15210437383240663}
-        - {feature: 68, name: B4_std_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.03276212699711323, theta_hi: 0.09739231690764427, alpha: 0.13960688367433347}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.10774470493197441, theta_hi: 1.6982241868972778, alpha: 0.1400551739146797}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5726363360881805, theta_hi: 0.7318913638591766, alpha: 0.17141389004103527}
-        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.005601746961474419, theta_hi: 0.009750678203999996, alpha: 0.1445263130412277}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.6538770198822021, theta_hi: 2.038325071334839, alpha: 0.1483280066068656}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.8413223624229431, alpha: 0.14682916143878091}
-        - {feature: 37, name: B3_mean_diff_cut_5.4, kind: interval, polarity: 1, theta_lo: 0.039218585938215256, theta_hi: 0.10864279419183731, alpha: 0.13971398081877612}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.287979319691658, theta_hi: 2.522000789642334, alpha: 0.16239312045757784}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.02249875571578741, theta_hi: 0.04978461191058159, alpha: 0.14324020440179086}
-        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.013903654646128416, theta_hi: 0.022696848958730698, alpha: 0.1558054943868478}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.06527778133749962, alpha: 0.1512776097760238}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 32.99348258972168, theta_hi: 40.96747398376465, alpha: 0.15273857532301158}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.009296983480453491, alpha: 0.16716953531993303}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.6272994875907898, theta_hi: 0.9364835917949677, alpha: 0.1674581866138896}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.4212141036987305, theta_hi: 16.628841400146484, alpha: 0.1371649345932628}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0009931307868100703, theta_hi: 0.0016515746829099953, alpha: 0.16321004547192944}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7180555462837219, alpha: 0.13631657717587126}
-        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.06250000186264515, alpha: 0.1592165498355904}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18188690394163132, theta_hi: 0.203526072204113, alpha: 0.14814187878003413}
-        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.008420117199420929, theta_hi: 0.009357421193271875, alpha: 0.15706510380046151}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.2080180644989014, theta_hi: 8.68345308303833, alpha: 0.15492726335732526}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7464190721511841, theta_hi: 1.1653071641921997, alpha: 0.14640309524196504}
-        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.610526084899902, theta_hi: 132.14437866210938, alpha: 0.15484772676472552}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 3.0212879180908203, theta_hi: 4.037248611450195, alpha: 0.1635470356404291}
-        - {feature: 95, name: B4_std_diff_cut_6.6, kind: interval, polarity: 1, theta_lo: 0.32447315752506256, theta_hi: 0.36915571987628937, alpha: 0.15625392727207243}
-        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.02478538267314434, alpha: 0.1526986871348028}
-        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.014066583011299372, theta_hi: 0.03752395696938038, alpha: 0.14082126858961552}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.03317980840802193, theta_hi: 0.051790427416563034, alpha: 0.14228284817832054}
-        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.007667207391932607, theta_hi: 0.012134978082031012, alpha: 0.13147971553420537}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0011049259919673204, theta_hi: 0.0013888406101614237, alpha: 0.14470581947860783}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.0935218520462513, theta_hi: 0.1069464422762394, alpha: 0.14636896660948864}
-        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.5269592106342316, theta_hi: 0.7194578349590302, alpha: 0.1524265586985633}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.079897165298462, theta_hi: 7.282690525054932, alpha: 0.14893514807997033}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004438510164618492, alpha: 0.13767213802298386}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.15416666865348816, alpha: 0.159464301233696}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 2.1664997339248657, theta_hi: 2.934144616127014, alpha: 0.14417841520136296}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.05138888955116272, alpha: 0.1495502900908294}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.093440055847168, theta_hi: 5.2338316440582275, alpha: 0.15126730055012128}
-        - {feature: 26, name: B3_mean_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.03789517842233181, theta_hi: 0.048170508816838264, alpha: 0.15020591897969324}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 10.688971996307373, theta_hi: 14.824642658233643, alpha: 0.13793193856249777}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.400790572166443, theta_hi: 11.665812015533447, alpha: 0.14068328036030875}
-        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -2.8433464649424423e-05, theta_hi: 9.707073786557885e-06, alpha: 0.14214562700290675}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.7290170192718506, alpha: 0.1314419648683721}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8624999821186066, alpha: 0.1691274275417003}
-        - {feature: 34, name: B3_mean_diff_cut_4.95, kind: interval, polarity: -1, theta_lo: 0.028255823999643326, theta_hi: 0.04615750350058079, alpha: 0.15604418806852324}
-        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.008026647847145796, theta_hi: 0.012054010294377804, alpha: 0.15879720289138183}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 7.2176171670435e-05, theta_hi: 0.002221935079433024, alpha: 0.12693462660824423}
-        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.22321376204490662, theta_hi: 0.24635542929172516, alpha: 0.15964217907809392}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.04105912148952484, theta_hi: 0.48139938712120056, alpha: 0.13990619005617355}
-        - {feature: 85, name: B4_std_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.2083383947610855, theta_hi: 0.22781258821487427, alpha: 0.1460667785337203}
-        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.012500000186264515, alpha: 0.15371600384031384}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.8413223624229431, alpha: 0.13607466038174096}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 40.96747398376465, theta_hi: 86.26815795898438, alpha: 0.12943949161137852}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 9.870707035064697, theta_hi: 22.029091835021973, alpha: 0.14975034049494348}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.723881185054779, theta_hi: 1.1043592691421509, alpha: 0.12802016555154005}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.38784927129745483, theta_hi: 0.8153188526630402, alpha: 0.13039865568649348}
-        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.15268718378822785}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.058183565735816956, theta_hi: 0.12650659680366516, alpha: 0.1235173580869476}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -0.8649259507656097, theta_hi: 0.6314274668693542, alpha: 0.15222405488482388}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9347222149372101, alpha: 0.16836049653043156}
-        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0021192431449890137, theta_hi: 0.005364637589082122, alpha: 0.15579064952932223}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.024382954463362694, theta_hi: 0.0354254525154829, alpha: 0.14335788025340618}
-        - {feature: 117, name: B7_gaps_per_beam_thr_2.1, kind: threshold, polarity: -1, theta: 0.006944444729015231, alpha: 0.1204956407012182}
-        - {feature: 130, name: B7_gaps_per_beam_thr_4.05, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.015277778264135122, alpha: 0.14848688764712922}
-        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.028691984713077545, theta_hi: 0.5305536985397339, alpha: 0.12044193206587236}
-        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.56067955493927, theta_hi: 0.8157295882701874, alpha: 0.12337384050680922}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.5330517292022705, theta_hi: 2.5995529890060425, alpha: 0.1282017036828249}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.09583333507180214, alpha: 0.13974109260449707}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004150312626734376, alpha: 0.12625040992493813}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.002457905327901244, theta_hi: 0.004644774133339524, alpha: 0.1462199042554216}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.16738447546958923, theta_hi: 0.308730885386467, alpha: 0.11374977884515226}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.313408374786377, theta_hi: 16.628841400146484, alpha: 0.1323457556671612}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9208333194255829, alpha: 0.14041392335902902}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0009760654647834599, theta_hi: 0.002221935079433024, alpha: 0.15797011504076647}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.793002486228943, theta_hi: 3.489533543586731, alpha: 0.13763453490435115}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.7062112092971802, alpha: 0.1416733759893717}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.734722226858139, alpha: 0.14786627345230935}
-        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.007175219710916281, theta_hi: 0.05573041923344135, alpha: 0.1380600478649603}
-        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0066949904430657625, theta_hi: 0.009931937325745821, alpha: 0.14422782588746316}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.007112713763490319, theta_hi: 0.008141525089740753, alpha: 0.14168198065564683}
-        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.02302726451307535, theta_hi: 0.030136127024888992, alpha: 0.14471959680220578}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1784117892384529, theta_hi: 0.2804802358150482, alpha: 0.13750540092395847}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.01081553054973483, theta_hi: 0.01194508234038949, alpha: 0.14043602500182592}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.050469398498535, theta_hi: 5.218845367431641, alpha: 0.13794348235463075}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 2.9010266065597534, alpha: 0.1196905519620275}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.15694444626569748, alpha: 0.1446623803879195}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 2.0789037942886353, theta_hi: 3.3015482425689697, alpha: 0.15283585796774088}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.3225226402282715, theta_hi: 8.68345308303833, alpha: 0.1255664742011065}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 15.708978176116943, theta_hi: 33.966819763183594, alpha: 0.12008538425367772}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.037380337715149, alpha: 0.13969039278135467}
-        - {feature: 164, name: P1_area, kind: interval, polarity: -1, theta_lo: 55.33514404296875, theta_hi: 82.18062973022461, alpha: 0.12590448246805686}
-        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.007659901399165392, theta_hi: 0.00985387759283185, alpha: 0.13871443594147387}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 17.92788314819336, theta_hi: 32.071794509887695, alpha: 0.11513478126507469}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 1.6539346575737, alpha: 0.14592407267049032}
-        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.04889899864792824, theta_hi: 0.0672098807990551, alpha: 0.13490236911336786}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.006263450952246785, alpha: 0.12553221107187015}
-        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.05795774795114994, theta_hi: 0.14357904344797134, alpha: 0.1396501743022548}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.0018479132559150457, theta_hi: 0.004678516183048487, alpha: 0.14076334680396996}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.103121757507324, theta_hi: 3.045599579811096, alpha: 0.13490147935600513}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 8.5408034324646, theta_hi: 15.86306381225586, alpha: 0.142789388163932}
-        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -9.728187322366466e-08, theta_hi: 0.0001328094585915096, alpha: 0.13257351185965646}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5285503566265106, theta_hi: 0.7314305305480957, alpha: 0.12984669855360886}
-        - {feature: 83, name: B4_std_diff_cut_4.8, kind: interval, polarity: 1, theta_lo: 0.19638212770223618, theta_hi: 0.22290586680173874, alpha: 0.12974843332997937}
-        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.009073048830032349, theta_hi: 0.013203130569308996, alpha: 0.13814946543334117}
-        - {feature: 197, name: P8_hu3, kind: interval, polarity: 1, theta_lo: 0.010932122822850943, theta_hi: 0.02663816697895527, alpha: 0.12854764227781923}
-        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.2971397936344147, theta_hi: 0.6546705067157745, alpha: 0.13733422297661457}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.079897165298462, theta_hi: 6.152245759963989, alpha: 0.13652145201895385}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 23.411620140075684, theta_hi: 44.57329177856445, alpha: 0.15256351134679585}
-        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.07361111417412758, alpha: 0.11577619634496733}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.715277761220932, alpha: 0.14776270979869863}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 6.251500844955444, theta_hi: 8.527699947357178, alpha: 0.15315891900839898}
-        - {feature: 119, name: B7_gaps_per_beam_thr_2.4, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.02361111156642437, alpha: 0.13236680299488932}
-        - {feature: 118, name: B7_gaps_per_beam_thr_2.25, kind: threshold, polarity: -1, theta: 0.006944444729015231, alpha: 0.13823600554645263}
-        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.1474648416042328, theta_hi: 0.3085220158100128, alpha: 0.1462223422682244}
-        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: 1, theta_lo: 0.08936403319239616, theta_hi: 0.12903452664613724, alpha: 0.13211100634939157}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003066280041821301, theta_hi: 0.00709640490822494, alpha: 0.13803451623365368}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1784117892384529, theta_hi: 0.35412992537021637, alpha: 0.13746429714353195}
-        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.1289867553076538}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.5702452063560486, alpha: 0.1248647652028455}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8180555403232574, alpha: 0.14531693417087296}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.08468665927648544, theta_hi: 0.4022117406129837, alpha: 0.1413324753766788}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.09422753006219864, theta_hi: 0.1490146666765213, alpha: 0.13329362076832418}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8936822414398193, theta_hi: 2.6616270542144775, alpha: 0.1369654613806153}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.6569444537162781, theta_hi: 0.9236111044883728, alpha: 0.13460418605437302}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.125398635864258, theta_hi: 101.20806884765625, alpha: 0.11998197169172334}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.149796962738037, theta_hi: 5.211616516113281, alpha: 0.14840291286035096}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.06250000186264515, alpha: 0.13811583452680673}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.8159244060516357, theta_hi: 1.1679920554161072, alpha: 0.11941468065728383}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 0.5546613931655884, alpha: 0.12571029915160845}
-        - {feature: 96, name: B4_std_diff_cut_6.75, kind: interval, polarity: 1, theta_lo: 0.33200491964817047, theta_hi: 0.3535069227218628, alpha: 0.1451501445003577}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.000883588072611019, theta_hi: 0.00922546349465847, alpha: 0.13634598485656346}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.5546613931655884, theta_hi: 0.935916543006897, alpha: 0.12754834103264545}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.009674168191850185, theta_hi: 0.04120629280805588, alpha: 0.12402167182214424}
-        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.005105351796373725, theta_hi: 0.019265513867139816, alpha: 0.11507048151193587}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 17.356748580932617, theta_hi: 86.26815795898438, alpha: 0.11570442950565274}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.7571709156036377, theta_hi: 3.1496541500091553, alpha: 0.15459846780299322}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.16054682433605194, theta_hi: 0.1867760345339775, alpha: 0.10831415115886923}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.941514402627945, theta_hi: 0.9742475152015686, alpha: 0.1204793928941432}
-        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.17514068633317947, theta_hi: 0.24874930083751678, alpha: 0.1348979555201384}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.007802130654454231, alpha: 0.12027738957484786}
-        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.008432355243712664, theta_hi: 0.01155779417604208, alpha: 0.13061307086544102}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 2.0459372997283936, theta_hi: 3.1484216451644897, alpha: 0.11185317585799613}
-        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.07326146215200424, theta_hi: 0.13841553032398224, alpha: 0.1379286701422289}
-        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.014313836116343737, theta_hi: 0.017469627782702446, alpha: 0.14068911397709272}
-        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.05694444477558136, alpha: 0.13706633486448427}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.03625980764627457, theta_hi: 0.09173834696412086, alpha: 0.15328223470398414}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.019290690310299397, theta_hi: 0.09919479861855507, alpha: 0.14465841488363254}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 1.019954264163971, alpha: 0.14722592004716542}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3226077556610107, theta_hi: 3.0212879180908203, alpha: 0.13655379462094908}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.6538770198822021, theta_hi: 1.7290170192718506, alpha: 0.1474469704352565}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8624999821186066, alpha: 0.12979694971018146}
-        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.05266188457608223, theta_hi: 0.12865734845399857, alpha: 0.13336728961869362}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.088869359344244, theta_hi: 0.1351250857114792, alpha: 0.13055205947991358}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004438510164618492, alpha: 0.14216879584131698}
-        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: threshold, polarity: -1, theta: 0.04583333432674408, alpha: 0.13511971417934474}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.715277761220932, alpha: 0.14810799520845783}
-        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.010278991889208555, theta_hi: 0.010924868751317263, alpha: 0.12578651345979866}
-        - {feature: 126, name: B7_gaps_per_beam_thr_3.45, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.012500000186264515, alpha: 0.15002891572347693}
-        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: -5.760901694884524e-05, theta_hi: 0.008648314513266087, alpha: 0.11914432696575528}
-        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00010124127584276721, theta_hi: 0.0039061394054442644, alpha: 0.14135974692259556}
-        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.012500000186264515, alpha: 0.1366260253346691}
-        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: 1, theta_lo: 0.037836385890841484, theta_hi: 0.045620376244187355, alpha: 0.13816815960996567}
-        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: -3.6706332418035e-12, theta_hi: 0.01826298888772726, alpha: 0.13267243661345182}
-        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.010877597611397505, theta_hi: 0.01903866697102785, alpha: 0.11640562876057012}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.216164231300354, theta_hi: 8.527699947357178, alpha: 0.13176083026896301}
-        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: 1, theta_lo: 0.05972222238779068, theta_hi: 0.07361111417412758, alpha: 0.1395165928328968}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.003317154594697058, alpha: 0.13011459790413882}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0006398886034730822, theta_hi: 0.0013888406101614237, alpha: 0.11430770883955714}
-        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.13518626987934113, theta_hi: 0.1937534138560295, alpha: 0.12328943985638185}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.010619872249662876, alpha: 0.11000464269882047}
-        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.02653377689421177, theta_hi: 0.08437850698828697, alpha: 0.12847690871077974}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.00026051222812384367, theta_hi: 0.0019878032617270947, alpha: 0.12304480170811166}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.030832787044346333, theta_hi: 0.09586877375841141, alpha: 0.13145147067027727}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 15.708978176116943, theta_hi: 27.446654319763184, alpha: 0.12433809201785015}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.189616322517395, alpha: 0.11668320177681304}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.17670224606990814, theta_hi: 0.203526072204113, alpha: 0.13132625303969112}
-        - {feature: 197, name: P8_hu3, kind: interval, polarity: 1, theta_lo: 0.008804856799542904, theta_hi: 0.03321843780577183, alpha: 0.1224904969898684}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1768773794174194, theta_hi: 10.682445526123047, alpha: 0.12632520422366972}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 13.84447956085205, theta_hi: 16.064022064208984, alpha: 0.14213476414597426}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6062434315681458, theta_hi: 1.267041265964508, alpha: 0.13572523601556927}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9124999940395355, alpha: 0.13756511661138776}
-        - {feature: 131, name: B7_gaps_per_beam_thr_4.2, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.004166666767559946, alpha: 0.12877768964440955}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.038325071334839, theta_hi: 2.5995529890060425, alpha: 0.12805388452014255}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 10.166528224945068, theta_hi: 10.684391975402832, alpha: 0.12964410070138266}
-        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.006348371505737305, theta_hi: 0.05573041923344135, alpha: 0.13463718616448891}
-        - {feature: 58, name: B4_std_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.026110555045306683, alpha: 0.125907515932692}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.3540024310350418, theta_hi: 0.7343131005764008, alpha: 0.11827257975969696}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.6680423021316528, theta_hi: 2.7960959672927856, alpha: 0.12468687994619547}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.08472222462296486, alpha: 0.1464738647296453}
-        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: 1, theta_lo: 0.04236855171620846, theta_hi: 0.08121845498681068, alpha: 0.15559006159085834}
-        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.1529679298400879, theta_hi: 0.3528139740228653, alpha: 0.11997575709579489}
-        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.007667207391932607, theta_hi: 0.012134978082031012, alpha: 0.11690088225906684}
-        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.11390931531786919, theta_hi: 0.5282852649688721, alpha: 0.12220562797723271}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.784722238779068, alpha: 0.1267680842207632}
-        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.12884262204170227, theta_hi: 0.2971397936344147, alpha: 0.136432912545896}
-        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.1307581107235523}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 10.688971996307373, theta_hi: 14.781405448913574, alpha: 0.12337392431305494}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8762289881706238, theta_hi: 3.045599579811096, alpha: 0.12673413666221622}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.0052103996276855, theta_hi: 6.152245759963989, alpha: 0.1281860314422029}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.287979319691658, theta_hi: 1.021017611026764, alpha: 0.11926582317052146}
-        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.018732759170234203, theta_hi: 0.019403929822146893, alpha: 0.14073410644283635}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.22307341545820236, theta_hi: 0.35472118854522705, alpha: 0.137876399667394}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.009188227821141481, theta_hi: 0.010770637076348066, alpha: 0.12755006636688468}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7014421820640564, theta_hi: 1.1043592691421509, alpha: 0.1374955938766952}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.009674168191850185, theta_hi: 0.055340539664030075, alpha: 0.11458575148645452}
-        - {feature: 28, name: B3_mean_diff_cut_4.05, kind: interval, polarity: -1, theta_lo: 0.04107573442161083, theta_hi: 0.05418342165648937, alpha: 0.11272534393765209}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 1.6545845866203308, alpha: 0.142450679773699}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 18.060566902160645, theta_hi: 23.43126106262207, alpha: 0.123157482806297}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.007823752239346504, theta_hi: 0.012755726464092731, alpha: 0.14462172717145477}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.039016205817461014, theta_hi: 0.286487340927124, alpha: 0.11988094617317788}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006895119324326515, theta_hi: 0.0077937094029039145, alpha: 0.12748062183618014}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.4212141036987305, theta_hi: 16.628841400146484, alpha: 0.13737296253365106}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.10972222313284874, alpha: 0.15264176112092978}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.09290341287851334, theta_hi: 0.1679355949163437, alpha: 0.13083477976937424}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.0060346906539052725, alpha: 0.14364479806194483}
-        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00024405564909102395, theta_hi: 0.03186238370835781, alpha: 0.13936662250783602}
-        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.04305555671453476, alpha: 0.11909122264425027}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 2.0076897144317627, theta_hi: 11.037542819976807, alpha: 0.13064959538277676}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.6314274668693542, theta_hi: 15.923110485076904, alpha: 0.118504288949291}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.0023828587727621198, theta_hi: 0.0031209959415718913, alpha: 0.132579876414314}
-        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.006966798333451152, theta_hi: 0.009931937325745821, alpha: 0.13464509129620109}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3226077556610107, theta_hi: 3.129431128501892, alpha: 0.12500720630864728}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 1.9130178689956665, alpha: 0.13914525817417883}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8541666567325592, alpha: 0.14197921248388015}
-        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: 1, theta_lo: 0.0612429715692997, theta_hi: 0.12903452664613724, alpha: 0.13032945502561216}
-        - {feature: 101, name: B4_std_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.3085220158100128, theta_hi: 0.5650809407234192, alpha: 0.12270674662758888}
-        - {feature: 84, name: B4_std_diff_cut_4.95, kind: interval, polarity: 1, theta_lo: 0.20185736566781998, theta_hi: 0.4016955494880676, alpha: 0.12550726789034575}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.006202102871611714, theta_hi: 0.019290690310299397, alpha: 0.12304563545820914}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.00922546349465847, alpha: 0.13434602092291545}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.6985701322555542, theta_hi: 0.935916543006897, alpha: 0.14263174216986663}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.0360021498054266, theta_hi: 0.058183565735816956, alpha: 0.11646401684007583}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.004260207759216428, theta_hi: 0.06408368051052094, alpha: 0.11922061241952958}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.019954264163971, theta_hi: 3.345651626586914, alpha: 0.12676420868762125}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.13750000298023224, alpha: 0.13367415647140077}
-        - {feature: 113, name: B7_gaps_per_beam_thr_1.5, kind: interval, polarity: 1, theta_lo: 0.02361111156642437, theta_hi: 0.05694444477558136, alpha: 0.1286771598044406}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.007772027514874935, alpha: 0.12940873629685343}
-        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0009251916198991239, theta_hi: 0.0075646929908543825, alpha: 0.11199396550753082}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 4.050469398498535, theta_hi: 8.68345308303833, alpha: 0.12347814309488837}
-        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.09448801353573799, theta_hi: 0.11076115444302559, alpha: 0.13187934170324397}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.07083333656191826, theta_hi: 0.12916667014360428, alpha: 0.1259640538896582}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.761463701725006, theta_hi: 2.5923638343811035, alpha: 0.1320374658048493}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.14704855531454086, theta_hi: 0.2183329463005066, alpha: 0.11518746771997856}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.06940368935465813, theta_hi: 0.07528158649802208, alpha: 0.11888307782581199}
-        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 23.86836051940918, alpha: 0.14657677057478233}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.15694444626569748, alpha: 0.14727929835139306}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: threshold, polarity: 1, theta: 0.0026533661875873804, alpha: 0.14518707173823897}
-        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.6544622182846069, theta_hi: 0.7383022606372833, alpha: 0.1232416123487102}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8762289881706238, theta_hi: 2.6616270542144775, alpha: 0.1356248238856047}
-        - {feature: 112, name: B7_gaps_per_beam_thr_1.35, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.04583333432674408, alpha: 0.11863494079978837}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.7902777791023254, alpha: 0.13166515817470342}
-        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9529102146625519, theta_hi: 0.9675331115722656, alpha: 0.13239819152603513}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 2.1486912965774536, theta_hi: 2.503544330596924, alpha: 0.1327779048407222}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 30.157084465026855, theta_hi: 38.272138595581055, alpha: 0.14429948749901814}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.210576057434082, theta_hi: 8.527699947357178, alpha: 0.13366344972950553}
-        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9502735137939453, theta_hi: 0.985881119966507, alpha: 0.13985074707650397}
-        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.1474648416042328, theta_hi: 0.8635470569133759, alpha: 0.1395834895034062}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 9.526745796203613, theta_hi: 14.885860919952393, alpha: 0.11686600236197235}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.13628394156694412, theta_hi: 0.21395117044448853, alpha: 0.12692968281324726}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.15416666865348816, alpha: 0.13445918356519748}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.795724332332611, theta_hi: 3.3015482425689697, alpha: 0.1228587083299415}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9236111044883728, alpha: 0.13149270931363247}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0009760654647834599, theta_hi: 0.002395462943241, alpha: 0.13719005595398442}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.1807903051376343, alpha: 0.13555042860406868}
-        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.1561875194311142, theta_hi: 0.2245844155550003, alpha: 0.12545454477009105}
-        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.009750678203999996, theta_hi: 0.01934910099953413, alpha: 0.12151969374245042}
-        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.022552788257598877, theta_hi: 0.03522404283285141, alpha: 0.11311645332158732}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.941514402627945, theta_hi: 0.9685585796833038, alpha: 0.11925919663431721}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.2656792402267456, theta_hi: 0.8153188526630402, alpha: 0.1347508330701945}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.0007162383699323982, theta_hi: 0.003104832721874118, alpha: 0.11915982068136327}
-        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.017740854993462563, theta_hi: 0.019724386744201183, alpha: 0.1204024694065758}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0011391417938284576, theta_hi: 0.0015442785224877298, alpha: 0.12997711111602778}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.0486111119389534, alpha: 0.12982549787393788}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.0044639145489782095, theta_hi: 0.006939020473510027, alpha: 0.12787830172827544}
-        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0011548904585652053, theta_hi: 0.004949023947119713, alpha: 0.1347587756811441}
-        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.008209122810512781, theta_hi: 0.01155779417604208, alpha: 0.11080351936632321}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.010770637076348066, theta_hi: 0.0141807422041893, alpha: 0.12299809421797377}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.313135147094727, theta_hi: 14.119308948516846, alpha: 0.10877976840497271}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8958333432674408, alpha: 0.1399860670636538}
-        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 18.125398635864258, alpha: 0.13008975605013404}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 4.0084967613220215, theta_hi: 6.155604839324951, alpha: 0.1473779811315301}
-        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.015490632969886065, theta_hi: 0.020365078002214432, alpha: 0.1395634178474685}
-        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.011121727991849184, theta_hi: 0.02004831936210394, alpha: 0.11787162889026198}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.9512044489383698, theta_hi: 2.103121757507324, alpha: 0.11189339822654049}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.07258516177535057, theta_hi: 0.2644287049770355, alpha: 0.10293784391258744}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.5245280265808105, theta_hi: 2.1984769105911255, alpha: 0.10630288079333672}
-        - {feature: 163, name: X1_max_range_fraction, kind: interval, polarity: 1, theta_lo: 0.009722222574055195, theta_hi: 0.031944445334374905, alpha: 0.12223763753402145}
-        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.10972222313284874, alpha: 0.13928802923793285}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.10891943424940109, theta_hi: 0.1467164158821106, alpha: 0.12469017343352652}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.00922546349465847, alpha: 0.14545638475337103}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.8091715574264526, theta_hi: 3.489533543586731, alpha: 0.13070157655510262}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: -1, theta: 2.0411646366119385, alpha: 0.1396799105169877}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.8125, alpha: 0.13261710795057927}
-        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.015277778264135122, alpha: 0.13510451505831245}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.093440055847168, theta_hi: 5.211616516113281, alpha: 0.14223308496677675}
-        - {feature: 151, name: B7_gaps_per_beam_thr_7.2, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.009722222574055195, alpha: 0.14414898525188577}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.159619927406311, alpha: 0.12906388295115775}
-        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.1294592927031225}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 5.149796962738037, theta_hi: 6.152245759963989, alpha: 0.1240313821084009}
-        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.11266367137432098, theta_hi: 0.17524342983961105, alpha: 0.11639830821941448}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.7981503903865814, theta_hi: 1.6982241868972778, alpha: 0.11083465758877127}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5285503566265106, theta_hi: 0.7478574812412262, alpha: 0.11694161794173044}
-        - {feature: 30, name: B3_mean_diff_cut_4.35, kind: interval, polarity: 1, theta_lo: 0.03710690326988697, theta_hi: 0.04488415643572807, alpha: 0.12494898369103155}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.16829708218574524, theta_hi: 0.7115181982517242, alpha: 0.13367817361747367}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.04356548748910427, theta_hi: 0.0981820859014988, alpha: 0.12621847114218435}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.0004592083132592961, theta_hi: 0.010619872249662876, alpha: 0.13192999244643866}
-        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.04027777910232544, alpha: 0.13506418914654364}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 2.0076897144317627, theta_hi: 12.878139019012451, alpha: 0.13288767817389238}
-        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.005145596573129296, theta_hi: 0.02212682832032442, alpha: 0.11007549817655612}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.6314274668693542, theta_hi: 15.77339220046997, alpha: 0.125067825235468}
-        - {feature: 59, name: B4_std_diff_cut_1.2, kind: threshold, polarity: 1, theta: 0.01167047442868352, alpha: 0.12581894438541638}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.019290690310299397, theta_hi: 0.03664476424455643, alpha: 0.13166910730387774}
-        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.00829096743836999, theta_hi: 0.011929227039217949, alpha: 0.12363681912200306}
-        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: -1, theta_lo: 0.04886707291007042, theta_hi: 0.14587894082069397, alpha: 0.12023533973416925}
-        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.030529758892953396, theta_hi: 0.05573041923344135, alpha: 0.1242061521778222}
-        - {feature: 103, name: B6_std_length, kind: threshold, polarity: -1, theta: 3.916627883911133, alpha: 0.12357347648041736}
-        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.009336406365036964, theta_hi: 0.013541970867663622, alpha: 0.13449319735672854}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006532575702294707, theta_hi: 0.0077937094029039145, alpha: 0.13475830427318544}
-        - {feature: 164, name: P1_area, kind: threshold, polarity: -1, theta: 23.82962131500244, alpha: 0.12742958188621323}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: threshold, polarity: -1, theta: 0.9375, alpha: 0.13380519505742874}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: threshold, polarity: -1, theta: 7.389874458312988, alpha: 1.2882191871567}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02638888917863369, theta_hi: 0.0763888917863369, alpha: 0.8296683567473903}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.736033022403717, theta_hi: 1.1651464104652405, alpha: 0.4289142423743146}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.22696197777986526, theta_hi: 0.5602485239505768, alpha: 0.44433747221869463}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.7097222208976746, theta_hi: 0.9263888895511627, alpha: 0.43212742811593297}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: threshold, polarity: 1, theta: 0.02677692100405693, alpha: 0.31470577881617323}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 16.974287033081055, theta_hi: 23.49184226989746, alpha: 0.304937696284085}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.15671756863594055, theta_hi: 0.9145031273365021, alpha: 0.2782748298342478}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 1.948941371665569e-05, theta_hi: 0.05582290329039097, alpha: 0.2843850890014724}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.6372022032737732, theta_hi: 1.3348544836044312, alpha: 0.28378027040290127}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.6307987868785858, theta_hi: 2.2566298246383667, alpha: 0.22790861739837717}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.8833574652671814, theta_hi: 2.760408639907837, alpha: 0.2437703055604317}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: threshold, polarity: -1, theta: 4.82887864112854, alpha: 0.2343884923580122}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.1180555559694767, alpha: 0.3073656831508004}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.03902032412588596, theta_hi: 0.2729179263114929, alpha: 0.2621814319059089}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.0018866966711357236, theta_hi: 0.0045190127566456795, alpha: 0.25154772334910674}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.01359842298552394, theta_hi: 0.05894535593688488, alpha: 0.21255033047883617}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.000117951614811318, theta_hi: 0.009374236688017845, alpha: 0.21948770827039907}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3483623266220093, theta_hi: 3.182294487953186, alpha: 0.1932105962860167}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.49859537184238434, theta_hi: 0.9511115252971649, alpha: 0.22741044048197995}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.015277778264135122, theta_hi: 0.12916667014360428, alpha: 0.2531373746004174}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.527198612689972, theta_hi: 6.244120359420776, alpha: 0.21846619332159511}
+        - {feature: 132, name: B7_gaps_per_beam_thr_4.35, kind: threshold, polarity: -1, theta: 0.009722222574055195, alpha: 0.20247453056488052}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.8238690495491028, theta_hi: 3.0979593992233276, alpha: 0.22262786019416267}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: 1, theta_lo: 0.1397322192788124, theta_hi: 0.2896416187286377, alpha: 0.1956019316033571}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 2.3795125484466553, theta_hi: 3.4400179386138916, alpha: 0.17101951985888783}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 2.083707332611084, theta_hi: 4.82887864112854, alpha: 0.17465182754299735}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: 1, theta_lo: 0.016481229104101658, theta_hi: 0.035208143293857574, alpha: 0.21680816601818426}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.015277778264135122, theta_hi: 0.09583333507180214, alpha: 0.1750846076204093}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: threshold, polarity: 1, theta: 0.0025656118523329496, alpha: 0.1936671963695421}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.07926886901259422, theta_hi: 0.09907039627432823, alpha: 0.19990654467116978}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.08422333002090454, theta_hi: 0.1463467702269554, alpha: 0.18649710960981844}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.8562790751457214, theta_hi: 2.2194732427597046, alpha: 0.18217885765393235}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.00014624937466578558, theta_hi: 0.016215356066823006, alpha: 0.15567030861824044}
+        - {feature: 129, name: B7_gaps_per_beam_thr_3.9, kind: threshold, polarity: -1, theta: 0.012500000186264515, alpha: 0.1634153158273523}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.0763888917863369, theta_hi: 0.13750000298023224, alpha: 0.18366833590223217}
+        - {feature: 119, name: B7_gaps_per_beam_thr_2.4, kind: threshold, polarity: -1, theta: 0.015277778264135122, alpha: 0.18307736243320968}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.878591537475586, theta_hi: 38.76299476623535, alpha: 0.15662884698042326}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.07900870591402054, theta_hi: 0.1836462840437889, alpha: 0.1632900658105382}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 9.15094804763794, theta_hi: 21.61489772796631, alpha: 0.17515171456554476}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.00027856901579070836, theta_hi: 0.07433566451072693, alpha: 0.18039246640344397}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.0007377479632850736, theta_hi: 0.020266062580049038, alpha: 0.1598517150611367}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: 1, theta_lo: 0.022000374272465706, theta_hi: 0.24879157543182373, alpha: 0.1395786019522}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: threshold, polarity: 1, theta: 0.007105630589649081, alpha: 0.15919861695239226}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.0982440784573555, theta_hi: 0.5173954367637634, alpha: 0.15868113416291277}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.0763888917863369, theta_hi: 0.15694444626569748, alpha: 0.16029863622099286}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 2.0135809183120728, theta_hi: 6.244120359420776, alpha: 0.16350684132801033}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.429334431886673, theta_hi: 1.665538728237152, alpha: 0.14700763178331372}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.2560906708240509, theta_hi: 0.5842330455780029, alpha: 0.15706078239183313}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -2.451263299008133e-06, theta_hi: 3.5924003896070644e-05, alpha: 0.16689207542534093}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.11937298253178596, theta_hi: 0.3456916958093643, alpha: 0.15236933816734247}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.05526747554540634, theta_hi: 0.06263392791152, alpha: 0.15794435068696705}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.12875989824533463, theta_hi: 0.2070467546582222, alpha: 0.15930795397353179}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 19.713210105895996, theta_hi: 54.43324661254883, alpha: 0.1563847128778905}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.0627686977386475, theta_hi: 4.281810760498047, alpha: 0.13698599176407444}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.14021417498588562, theta_hi: 0.8297567069530487, alpha: 0.1465574689252484}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 43.58275032043457, theta_hi: 82.84566879272461, alpha: 0.1572033899201931}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9587364494800568, theta_hi: 0.9748989343643188, alpha: 0.14815292646898232}
+        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.010244737844914198, theta_hi: 0.04394659399986267, alpha: 0.1474243251242921}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.24271059781312943, theta_hi: 0.3192066252231598, alpha: 0.16164144155696433}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.7597222328186035, theta_hi: 0.9041666686534882, alpha: 0.14827892638387574}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.03359193354845047, theta_hi: 0.0879763662815094, alpha: 0.15264816943956544}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0014513321802951396, theta_hi: 0.002361610997468233, alpha: 0.1503108705717485}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.03770649991929531, theta_hi: 0.04255688190460205, alpha: 0.15628369570188758}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 57.580589294433594, theta_hi: 75.26986312866211, alpha: 0.14838122545216859}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7633284032344818, theta_hi: 0.9056013524532318, alpha: 0.13304042811068525}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.9460421204566956, theta_hi: 2.696533679962158, alpha: 0.14142752402213335}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.005352909443899989, theta_hi: 0.006783329416066408, alpha: 0.14466740534488057}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.842141389846802, theta_hi: 13.4683518409729, alpha: 0.14429357589561218}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.012843386270105839, theta_hi: 1.1379051208496094, alpha: 0.1464923726799689}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.24618995934724808, theta_hi: 0.766648918390274, alpha: 0.13949067988061686}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.3547176867723465, theta_hi: 0.9893093407154083, alpha: 0.14381290613108358}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0028598502976819873, theta_hi: 0.004302898189052939, alpha: 0.14736232819442666}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.15450864285230637, theta_hi: 0.17426492273807526, alpha: 0.137706706288477}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.01787240244448185, theta_hi: 0.06583427637815475, alpha: 0.12908707465649347}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.28022539615631104, theta_hi: 0.8723179996013641, alpha: 0.1278099263371547}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 17.832395553588867, theta_hi: 30.566521644592285, alpha: 0.14646146070839483}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.03740516118705273, theta_hi: 0.15812087804079056, alpha: 0.12856801778212745}
+        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: 1, theta_lo: 0.0013888889225199819, theta_hi: 0.015277778264135122, alpha: 0.14313139137893285}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.24618995934724808, theta_hi: 0.5936193764209747, alpha: 0.13615192640549958}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.003103820257820189, theta_hi: 0.011331119574606419, alpha: 0.13634558390052126}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 1.8792014718055725, theta_hi: 4.587199449539185, alpha: 0.13180741174376465}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.09533695131540298, theta_hi: 0.540634959936142, alpha: 0.13191430627758846}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6616065502166748, theta_hi: 0.9078724980354309, alpha: 0.12840729322988495}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.02364536188542843, theta_hi: 0.04444190114736557, alpha: 0.11782585235804019}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.05748135223984718, theta_hi: 0.07928454130887985, alpha: 0.12914735147051173}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.9883103668689728, theta_hi: 1.9172143936157227, alpha: 0.13521963528222108}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.006808659993112087, theta_hi: 0.07584455236792564, alpha: 0.13746170496997512}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 2.948060154914856, theta_hi: 6.244120359420776, alpha: 0.12566856864198445}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.010522762313485146, theta_hi: 0.012329031713306904, alpha: 0.13969227285596936}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.18704888224601746, theta_hi: 0.9511115252971649, alpha: 0.12453525620086099}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.11518466472625732, theta_hi: 0.18239951133728027, alpha: 0.12490988328261012}
+        - {feature: 112, name: B7_gaps_per_beam_thr_1.35, kind: interval, polarity: 1, theta_lo: 0.02083333395421505, theta_hi: 0.09583333507180214, alpha: 0.11959867605216098}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: 1, theta_lo: 0.02564067579805851, theta_hi: 0.05220155604183674, alpha: 0.15051021179445062}
+        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: -1, theta_lo: 0.07166078686714172, theta_hi: 0.17804838716983795, alpha: 0.13488114414067073}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.9460421204566956, alpha: 0.12145642867846457}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.0031249307794496417, theta_hi: 0.0248469989746809, alpha: 0.13120547583314152}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.011492514982819557, theta_hi: 0.01741253025829792, alpha: 0.12935768322236435}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.0018663579830899835, theta_hi: 0.08611100539565086, alpha: 0.1271112391861805}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.004256292944774032, alpha: 0.12520628243683896}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.0627686977386475, theta_hi: 4.09424090385437, alpha: 0.13516713329795685}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.322082042694092, theta_hi: 2.9005954265594482, alpha: 0.14536998543477694}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.1368030309677124, theta_hi: 13.14198923110962, alpha: 0.1113101809605861}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.5154980719089508, theta_hi: 0.8219510912895203, alpha: 0.12907793894600647}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.14514879137277603, theta_hi: 0.2096778005361557, alpha: 0.11191883641828416}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.12916667014360428, alpha: 0.12755841947162502}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.6906847655773163, theta_hi: 1.5220273733139038, alpha: 0.12805774376454693}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.005593679146841168, theta_hi: 0.03091706894338131, alpha: 0.11907228752952763}
+        - {feature: 136, name: B7_gaps_per_beam_thr_4.95, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.006944444729015231, alpha: 0.12945839718590976}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -5.343105158317485e-08, theta_hi: 0.000965522020123899, alpha: 0.13014390277068486}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 0.004601016873493791, theta_hi: 0.008784039877355099, alpha: 0.11565461039408793}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: -1, theta_lo: 0.2220207080245018, theta_hi: 0.31744755804538727, alpha: 0.1126607954712643}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 5.865622043609619, theta_hi: 7.427615404129028, alpha: 0.1260076117218792}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.005684783216565847, theta_hi: 0.03187218867242336, alpha: 0.12880085122056847}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.035373589023947716, theta_hi: 0.056160517036914825, alpha: 0.11439387613246282}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.0012043846072629094, theta_hi: 0.017789055593311787, alpha: 0.10161118616418095}
+        - {feature: 116, name: B7_gaps_per_beam_thr_1.95, kind: interval, polarity: 1, theta_lo: 0.02916666679084301, theta_hi: 0.05972222238779068, alpha: 0.11280880314228393}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: threshold, polarity: 1, theta: 0.00592607562430203, alpha: 0.12301404145180611}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.712683767080307, theta_hi: 0.8177138268947601, alpha: 0.12152540313259755}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: threshold, polarity: 1, theta: 0.08548647165298462, alpha: 0.11781367768520315}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 10.94536018371582, theta_hi: 14.658553123474121, alpha: 0.12234553779181734}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.02120459731668234, theta_hi: 0.057360848411917686, alpha: 0.11470656612680902}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.4932169914245605, theta_hi: 2.3320984840393066, alpha: 0.10583525630464984}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.18414098769426346, theta_hi: 0.5896564722061157, alpha: 0.1281437365371798}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.14021417498588562, theta_hi: 0.7673956155776978, alpha: 0.1202902355748661}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9670753180980682, theta_hi: 0.981984943151474, alpha: 0.1245078843527976}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: 1, theta_lo: 0.010737911332398653, theta_hi: 0.023549141362309456, alpha: 0.11456668168791137}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 5.708700895309448, theta_hi: 10.064779281616211, alpha: 0.12443213658877754}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.08521546795964241, theta_hi: 0.13577692955732346, alpha: 0.11870970547414514}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 3.5827664760290645e-05, theta_hi: 0.0019525197567418218, alpha: 0.11937786771381739}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.02361111156642437, alpha: 0.10972895771795645}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.029549773782491684, theta_hi: 0.062443746253848076, alpha: 0.1147106515641291}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.0879763662815094, theta_hi: 0.5602485239505768, alpha: 0.12264989931714114}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.6100194454193115, theta_hi: 0.8985792696475983, alpha: 0.11315418225195856}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.01023517968133092, theta_hi: 0.03388889320194721, alpha: 0.10674859135780372}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: -1, theta_lo: 3.089704394340515, theta_hi: 9.939381122589111, alpha: 0.10355946876645042}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: -1, theta_lo: 0.006222287192940712, theta_hi: 0.010556908324360847, alpha: 0.09908042813081017}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.0064139352180063725, theta_hi: 0.007631331216543913, alpha: 0.12483417616724489}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.13588044792413712, theta_hi: 0.1594425067305565, alpha: 0.1390011902326896}
+        - {feature: 81, name: B4_std_diff_cut_4.5, kind: interval, polarity: 1, theta_lo: 0.17743560671806335, theta_hi: 0.23150396347045898, alpha: 0.11311354503405861}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.25255976617336273, theta_hi: 0.540634959936142, alpha: 0.1210418170833261}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.15694444626569748, alpha: 0.12664198421564135}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.005079146707430482, theta_hi: 0.007503048051148653, alpha: 0.12114386242549699}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.007733520586043596, theta_hi: 0.01659538410604, alpha: 0.14285431051996117}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 2.748018980026245, theta_hi: 4.6123740673065186, alpha: 0.09758263157102315}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.7078385949134827, theta_hi: 2.9145374298095703, alpha: 0.10390292682781686}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.731827735900879, theta_hi: 48.58238410949707, alpha: 0.11901932876279872}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 1.7643504738807678, alpha: 0.10742815968585885}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.09664107114076614, theta_hi: 0.27688901126384735, alpha: 0.11773742755913992}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 1.5586068911943585e-05, theta_hi: 0.05213220417499542, alpha: 0.11014161627949973}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.011500976514071226, theta_hi: 0.03848223574459553, alpha: 0.11864285205005837}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.019212007522583008, theta_hi: 0.0428167600184679, alpha: 0.10898325885206196}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: -1, theta_lo: 0.02483472041785717, theta_hi: 0.06731416657567024, alpha: 0.1088618180882323}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.032523658126592636, theta_hi: 0.060034237802028656, alpha: 0.10232411892681129}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.0007447160896845162, theta_hi: 0.005415011662989855, alpha: 0.1117964813059014}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.24271059781312943, theta_hi: 1.3565237522125244, alpha: 0.11227921782455696}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 2.457381844520569, theta_hi: 20.669419288635254, alpha: 0.11970916384026442}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.0763888917863369, theta_hi: 0.15694444626569748, alpha: 0.10215995959062013}
+        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.09614032134413719, theta_hi: 0.2514214515686035, alpha: 0.10656405105878101}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: 1, theta_lo: 0.03261892311275005, theta_hi: 0.049372052773833275, alpha: 0.09283366052003131}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.015277778264135122, theta_hi: 0.05694444477558136, alpha: 0.10613614731889193}
+        - {feature: 112, name: B7_gaps_per_beam_thr_1.35, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.04027777910232544, alpha: 0.11122729095260635}
+        - {feature: 35, name: B3_mean_diff_cut_5.1, kind: interval, polarity: -1, theta_lo: 0.05774733982980251, theta_hi: 0.08725317195057869, alpha: 0.11589176670404318}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.05176515132188797, theta_hi: 0.0907425619661808, alpha: 0.10997376841286274}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.14564072340726852, theta_hi: 0.22120064496994019, alpha: 0.10479865102886812}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.05748135223984718, theta_hi: 0.08887284621596336, alpha: 0.11503879255579391}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.07598360627889633, theta_hi: 0.11341725662350655, alpha: 0.10730719456846566}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.9460421204566956, theta_hi: 2.731440305709839, alpha: 0.11154663222766104}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0013805313501507044, theta_hi: 0.0033334665931761265, alpha: 0.10689441391561118}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.42275333404541, theta_hi: 8.10924768447876, alpha: 0.12436609481875241}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.15694444626569748, alpha: 0.11484499253006357}
+        - {feature: 65, name: B4_std_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.008188214153051376, theta_hi: 0.10069076716899872, alpha: 0.12164399808307914}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.01212356612086296, theta_hi: 0.021697808988392353, alpha: 0.09801221863646069}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.2974964678287506, theta_hi: 0.37647636234760284, alpha: 0.09896357239109098}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 2.9543285369873047, theta_hi: 6.244120359420776, alpha: 0.09987768992553517}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5900000035762787, theta_hi: 0.7553296089172363, alpha: 0.13246069836326427}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.0010514082969166338, theta_hi: 0.008955798577517271, alpha: 0.10339104729626897}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003084817435592413, theta_hi: 0.010296692606061697, alpha: 0.10655435969122999}
+        - {feature: 114, name: B7_gaps_per_beam_thr_1.65, kind: interval, polarity: 1, theta_lo: 0.012500000186264515, theta_hi: 0.05972222238779068, alpha: 0.10098573681912823}
+        - {feature: 67, name: B4_std_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.011389626655727625, theta_hi: 0.04552394896745682, alpha: 0.11395509647498518}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.14583756774663925, theta_hi: 0.308896079659462, alpha: 0.12457004323251732}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.07570875436067581, theta_hi: 0.14493513852357864, alpha: 0.10115550952362867}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 57.580589294433594, theta_hi: 83.80482864379883, alpha: 0.12005821815809406}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9587364494800568, theta_hi: 0.9752538204193115, alpha: 0.10038067089958923}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.03750000149011612, theta_hi: 0.1180555559694767, alpha: 0.10103011649166987}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.0627686977386475, theta_hi: 4.281810760498047, alpha: 0.10688368654940582}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.731827735900879, theta_hi: 34.65463447570801, alpha: 0.12063146495009572}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 1.7643504738807678, alpha: 0.1010379652917401}
+        - {feature: 147, name: B7_gaps_per_beam_thr_6.6, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.009722222574055195, alpha: 0.10863239535538821}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.11396888270974159, theta_hi: 0.9511115252971649, alpha: 0.11333963732411417}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.09664107114076614, theta_hi: 0.16117777675390244, alpha: 0.11989444589976651}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.9883103668689728, theta_hi: 1.8980268239974976, alpha: 0.10702292801965148}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.9310454726219177, theta_hi: 1.4446904063224792, alpha: 0.10384496916115567}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.008522690739482641, theta_hi: 0.034474754706025124, alpha: 0.09720568300787234}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.0347222238779068, theta_hi: 0.1319444477558136, alpha: 0.09788529035674481}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.04128963500261307, theta_hi: 0.1749979332089424, alpha: 0.1055068840515527}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.021497945301234722, theta_hi: 0.051655640825629234, alpha: 0.09236002005259078}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.017507517710328102, theta_hi: 0.028451805002987385, alpha: 0.08481355431218446}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.001470090530347079, theta_hi: 0.002361610997468233, alpha: 0.10279076302284197}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1637718454003334, theta_hi: 0.26676538586616516, alpha: 0.10679065062818495}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.236560881137848, theta_hi: 2.096528649330139, alpha: 0.1008022371194651}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.266916960477829, theta_hi: 0.7880301177501678, alpha: 0.0958844484828979}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.7069339752197266, theta_hi: 3.225303292274475, alpha: 0.10151262447531721}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.013723766896873713, theta_hi: 0.04472514055669308, alpha: 0.10297893728669524}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -2.0267771105864085e-06, theta_hi: -1.8565157411387645e-08, alpha: 0.11328774725617569}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.842141389846802, theta_hi: 13.14198923110962, alpha: 0.10742744487218969}
+        - {feature: 44, name: B3_mean_diff_cut_6.45, kind: interval, polarity: -1, theta_lo: 0.05123418569564819, theta_hi: 0.11785508692264557, alpha: 0.10282337188274471}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.04385385848581791, theta_hi: 0.293051153421402, alpha: 0.11067958579210847}
+        - {feature: 163, name: X1_max_range_fraction, kind: threshold, polarity: -1, theta: 0.012500000186264515, alpha: 0.10095489828836376}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.659722238779068, theta_hi: 0.9041666686534882, alpha: 0.10236125324920296}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.11793955788016319, theta_hi: 0.16788535565137863, alpha: 0.09386903036553572}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.09496081992983818, theta_hi: 0.5528217256069183, alpha: 0.08569123325455108}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.028772607445716858, theta_hi: 0.08632336929440498, alpha: 0.11081553113515777}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.08011430501937866, theta_hi: 0.4043714702129364, alpha: 0.11491834460528147}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.33403366804122925, theta_hi: 0.7039613425731659, alpha: 0.10006170699274196}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5849219858646393, theta_hi: 0.8312948644161224, alpha: 0.10471249070578909}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.426564484834671, theta_hi: 0.9883526861667633, alpha: 0.10975199192457459}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.1090019941329956, theta_hi: 14.658553123474121, alpha: 0.09653132511982362}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.12916667014360428, alpha: 0.11123988712451068}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.004661751911044121, alpha: 0.10497292961176108}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.11250890418887138, theta_hi: 0.20561210811138153, alpha: 0.10822974901861876}
+        - {feature: 111, name: B7_gaps_per_beam_thr_1.2, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.06527778133749962, alpha: 0.09932521958253769}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.4173731207847595, theta_hi: 2.382067918777466, alpha: 0.10509649737953244}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 2.4638684408273548e-05, theta_hi: 0.004033682867884636, alpha: 0.09754342363668284}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.4098964184522629, theta_hi: 2.7265387773513794, alpha: 0.09947166040068246}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 57.580589294433594, theta_hi: 114.24527359008789, alpha: 0.1013459547208074}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.022367405705153942, theta_hi: 0.038543595001101494, alpha: 0.10292119100526406}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: 1, theta_lo: 0.02877007331699133, theta_hi: 0.03597712516784668, alpha: 0.09455855593198402}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: -1, theta_lo: 0.00911769038066268, theta_hi: 0.010556908324360847, alpha: 0.11251424988920114}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.0020791003480553627, theta_hi: 0.0033036337699741125, alpha: 0.11571227875259023}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.42771005630493164, theta_hi: 1.665538728237152, alpha: 0.09754029938464513}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 6.390960649582667e-08, theta_hi: 0.0019525197567418218, alpha: 0.10122486247212424}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.2572746276855469, theta_hi: 0.345984622836113, alpha: 0.1132826177042222}
+        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: 1, theta_lo: 0.006808659993112087, theta_hi: 0.024540975689888, alpha: 0.10971366557131687}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.01532403426244855, theta_hi: 0.069986242800951, alpha: 0.09843227597292274}
+        - {feature: 109, name: B7_gaps_per_beam_thr_0.9, kind: interval, polarity: 1, theta_lo: 0.04305555671453476, theta_hi: 0.07361111417412758, alpha: 0.08957637321600545}
+        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: 1, theta_lo: 0.0013888889225199819, theta_hi: 0.012500000186264515, alpha: 0.10065282281963554}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.5188729166984558, theta_hi: 2.1392751932144165, alpha: 0.0888047354047029}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.9775997996330261, theta_hi: 4.839378595352173, alpha: 0.08701391550897442}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.07997046783566475, theta_hi: 0.1747562140226364, alpha: 0.09895862638928184}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.27925828099250793, theta_hi: 0.8316571116447449, alpha: 0.09844779460063881}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.6532427668571472, theta_hi: 3.073918342590332, alpha: 0.09493089906164051}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.1605265736579895, theta_hi: 0.4810618609189987, alpha: 0.094818042864615}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.19835048913955688, theta_hi: 0.6200062930583954, alpha: 0.09840732356983829}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.18704888224601746, theta_hi: 0.7177841067314148, alpha: 0.08863595909250135}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 1.532546877861023, theta_hi: 2.9106481075286865, alpha: 0.09707726015600832}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3359246253967285, theta_hi: 3.3491159677505493, alpha: 0.09310397859094444}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.00013919106277171522, theta_hi: 0.021858084946870804, alpha: 0.10537707229539835}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7050008177757263, theta_hi: 0.9143828451633453, alpha: 0.10232406195789179}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.06943958252668381, theta_hi: 0.09845675155520439, alpha: 0.09489412474803345}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.020456818863749504, theta_hi: 0.024958552792668343, alpha: 0.10399773027111021}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0012264064862392843, theta_hi: 0.001890396699309349, alpha: 0.10484009369518349}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.009800916071981192, theta_hi: 0.012175329960882664, alpha: 0.10677804360045709}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.6639445126056671, theta_hi: 0.7611638307571411, alpha: 0.09528959151152648}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.021017611026764, theta_hi: 1.788962483406067, alpha: 0.11071609952607568}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.4928259402513504, theta_hi: 1.3003966808319092, alpha: 0.09753749490034995}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 24.038914680480957, theta_hi: 123.71986770629883, alpha: 0.10141715197521695}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.007126369047909975, theta_hi: 0.018813387490808964, alpha: 0.09988051589794042}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.0627686977386475, theta_hi: 3.9765329360961914, alpha: 0.09519792863317293}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.03750000149011612, theta_hi: 0.15694444626569748, alpha: 0.10730542582835174}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 0.9767982363700867, alpha: 0.108461295976671}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -4.917652631775127e-06, theta_hi: 1.5851254829613026e-05, alpha: 0.10672334529080742}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.5752358436584473, theta_hi: 0.7599696815013885, alpha: 0.10313361537792248}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.157774917781353, theta_hi: 0.345984622836113, alpha: 0.0902639227824699}
+        - {feature: 84, name: B4_std_diff_cut_4.95, kind: interval, polarity: 1, theta_lo: 0.21139685809612274, theta_hi: 0.2667871415615082, alpha: 0.0983400639510501}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.029732479713857174, theta_hi: 0.03261391073465347, alpha: 0.10642098739681768}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.0055051331873983145, theta_hi: 0.11797868087887764, alpha: 0.10566526031522096}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.0077840774320065975, theta_hi: 0.009606202132999897, alpha: 0.09942558042077114}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.005352909443899989, theta_hi: 0.007662441115826368, alpha: 0.0925989288663931}
+        - {feature: 127, name: B7_gaps_per_beam_thr_3.6, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.01805555634200573, alpha: 0.08642727819363293}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 2.1635005474090576, alpha: 0.10911744318955348}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.11518466472625732, theta_hi: 0.1903882697224617, alpha: 0.08798268815811036}
+        - {feature: 113, name: B7_gaps_per_beam_thr_1.5, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.03750000149011612, alpha: 0.09782840364687129}
+        - {feature: 95, name: B4_std_diff_cut_6.6, kind: interval, polarity: -1, theta_lo: 0.28063322603702545, theta_hi: 0.427229180932045, alpha: 0.10531874424720478}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: 7.358109010979774e-09, theta_hi: 0.13558361679315567, alpha: 0.08762768692642958}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.04695438593626022, theta_hi: 0.5508371591567993, alpha: 0.09297736765756832}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.0026926439022645354, theta_hi: 0.026270481757819653, alpha: 0.10153409689582157}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.7643504738807678, theta_hi: 2.4249563217163086, alpha: 0.08700056290679829}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 43.98466110229492, theta_hi: 86.68423080444336, alpha: 0.09091613874393915}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9757281243801117, theta_hi: 0.9843996465206146, alpha: 0.09378228658258743}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.7513888776302338, theta_hi: 0.9013888835906982, alpha: 0.10102945955441539}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004837196320295334, theta_hi: 0.008353046607226133, alpha: 0.0969826751454465}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: interval, polarity: 1, theta_lo: 0.17949574440717697, theta_hi: 0.28273236751556396, alpha: 0.10167438264819541}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.022627880796790123, theta_hi: 0.08674313500523567, alpha: 0.09286263920676543}
+        - {feature: 65, name: B4_std_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.03293268196284771, theta_hi: 0.08807552978396416, alpha: 0.08263634409171317}
+        - {feature: 78, name: B4_std_diff_cut_4.05, kind: threshold, polarity: 1, theta: 0.23685289174318314, alpha: 0.09945511425990994}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.2934923619031906, theta_hi: 0.93405881524086, alpha: 0.08856576421259908}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.14537999033927917, theta_hi: 0.42646391689777374, alpha: 0.0908444284982261}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 1.3492080597643508e-05, theta_hi: 0.05213220417499542, alpha: 0.09732210894537761}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.2505943924188614, theta_hi: 0.3547176867723465, alpha: 0.10608660904729028}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.4252464175224304, theta_hi: 4.815717697143555, alpha: 0.10758419347414062}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.08597614616155624, theta_hi: 0.21145164966583252, alpha: 0.09199311143748222}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: threshold, polarity: 1, theta: 0.02574451733380556, alpha: 0.09017889095210277}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008743785321712494, theta_hi: 0.021842352114617825, alpha: 0.09303746242446922}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 0.011651049368083477, theta_hi: 0.05002414062619209, alpha: 0.08592135137261617}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.002504481701180339, theta_hi: 0.005082852439954877, alpha: 0.10772024830928992}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.0036451719934120774, theta_hi: 0.009606202132999897, alpha: 0.0932563343057368}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 16.76762294769287, theta_hi: 22.68819236755371, alpha: 0.0907398360327181}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: 1, theta_lo: 0.019028525799512863, theta_hi: 0.039752187207341194, alpha: 0.08758476398335155}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: 1, theta_lo: 0.02361111156642437, theta_hi: 0.07083333656191826, alpha: 0.10262234319149147}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.1599312573671341, theta_hi: 0.308896079659462, alpha: 0.09248686716598983}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.08034731820225716, theta_hi: 0.5508371591567993, alpha: 0.08535496008481828}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.14021417498588562, theta_hi: 0.8297567069530487, alpha: 0.10234769597833279}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: -1, theta_lo: 0.01805555634200573, theta_hi: 0.08472222462296486, alpha: 0.09139264908224383}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9588213562965393, theta_hi: 0.9757281243801117, alpha: 0.0916959612914235}
+        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.007149396697059274, theta_hi: 0.17822560667991638, alpha: 0.09468990649521829}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: 0.0003219910286134109, theta_hi: 0.012914592400193214, alpha: 0.0896320557957716}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 57.580589294433594, theta_hi: 77.24886322021484, alpha: 0.0977300583390982}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 12.135350227355957, theta_hi: 20.669419288635254, alpha: 0.09642786113335511}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.085668444633484, theta_hi: 2.696533679962158, alpha: 0.09210322107987381}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.05516320653259754, theta_hi: 0.063072070479393, alpha: 0.1061378954140947}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.07997046783566475, theta_hi: 0.1594425067305565, alpha: 0.09779248406601672}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.15234479308128357, theta_hi: 0.21255776286125183, alpha: 0.08560825076033085}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.731827735900879, theta_hi: 45.95318031311035, alpha: 0.08992849522728949}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.3695888817310333, theta_hi: 2.7236430644989014, alpha: 0.09495092778900044}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.731827735900879, theta_hi: 32.77790451049805, alpha: 0.08633217984073996}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.18245059996843338, theta_hi: 0.5962713956832886, alpha: 0.10121675032639176}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.24671721458435059, theta_hi: 0.4982266426086426, alpha: 0.09122951092637123}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: -1, theta_lo: 3.8742603063583374, theta_hi: 5.452392339706421, alpha: 0.09277167949578319}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.0627686977386475, theta_hi: 3.0325069427490234, alpha: 0.09321412625480607}
+        - {feature: 77, name: B4_std_diff_cut_3.9, kind: threshold, polarity: 1, theta: 0.20543479919433594, alpha: 0.09177416728540534}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.08011430501937866, theta_hi: 0.41106945276260376, alpha: 0.09122418785372055}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.028772607445716858, theta_hi: 0.08711874857544899, alpha: 0.09117783359506164}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.021744021214544773, theta_hi: 0.1122494786977768, alpha: 0.09540757979329993}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.5156183540821075, theta_hi: 0.7574897408485413, alpha: 0.08506620897281206}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.12974759936332703, theta_hi: 0.21771209686994553, alpha: 0.08580816892898592}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.007662441115826368, theta_hi: 0.009382260497659445, alpha: 0.08158118707923151}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 1.5586068911943585e-05, theta_hi: 2.2404894828796387, alpha: 0.10999298222317538}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.013723766896873713, theta_hi: 0.04472514055669308, alpha: 0.1005305659125978}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.0385543517768383, theta_hi: 0.07574240118265152, alpha: 0.09604641557152054}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.05660948343575001, theta_hi: 0.12461768090724945, alpha: 0.0924785868815786}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.842141389846802, theta_hi: 14.658553123474121, alpha: 0.08550692993923058}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: 1, theta_lo: 0.02523431647568941, theta_hi: 0.04881402105093002, alpha: 0.11246511678179379}
+        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: 1, theta_lo: 0.050267813727259636, theta_hi: 0.0898839645087719, alpha: 0.09343211823105793}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02361111156642437, theta_hi: 0.10138889029622078, alpha: 0.0896405495166892}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.005083685042336583, theta_hi: 0.007631869288161397, alpha: 0.08585421886320195}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.007745146984234452, theta_hi: 0.03573526255786419, alpha: 0.09626214100436141}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.03359193354845047, theta_hi: 0.2137371078133583, alpha: 0.08838589944938868}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -4.917652631775127e-06, theta_hi: -1.6682481884799927e-07, alpha: 0.10151806122632968}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.004344817250967026, alpha: 0.09964803615572214}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.3547176867723465, theta_hi: 0.9546602964401245, alpha: 0.09574207120815863}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.04158399812877178, theta_hi: 0.12069634720683098, alpha: 0.09038452899603179}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.05432436056435108, theta_hi: 0.11566353961825371, alpha: 0.08557646321258078}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.0013805313501507044, theta_hi: 0.015227444469928741, alpha: 0.09378372539630371}
+        - {feature: 87, name: B4_std_diff_cut_5.4, kind: interval, polarity: -1, theta_lo: 0.14425482600927353, theta_hi: 0.39166104793548584, alpha: 0.08871587558782709}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.842141389846802, theta_hi: 13.4683518409729, alpha: 0.09077670463099954}
+        - {feature: 134, name: B7_gaps_per_beam_thr_4.65, kind: interval, polarity: -1, theta_lo: 0.0013888889225199819, theta_hi: 0.009722222574055195, alpha: 0.09422221657231929}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.07970185577869415, theta_hi: 0.10291619971394539, alpha: 0.10259342787468169}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.028152599930763245, theta_hi: 0.10329372435808182, alpha: 0.10626970156550662}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.09477058053016663, theta_hi: 0.5227512419223785, alpha: 0.09450477967215444}
+        - {feature: 98, name: B4_std_diff_cut_7.05, kind: interval, polarity: 1, theta_lo: 0.14021417498588562, theta_hi: 0.4223031550645828, alpha: 0.09350706979834508}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9670679867267609, theta_hi: 0.9819530248641968, alpha: 0.08921406961365617}
+        - {feature: 35, name: B3_mean_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.030182857997715473, theta_hi: 0.060782743617892265, alpha: 0.08749357268390882}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 1.6562733054161072, alpha: 0.09374233823127401}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 57.580589294433594, theta_hi: 111.62627029418945, alpha: 0.09800797853287738}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.2980523258447647, theta_hi: 0.8481475114822388, alpha: 0.0925081145116187}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.20216023921966553, theta_hi: 1.1003471612930298, alpha: 0.08629865515400796}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004291752818971872, theta_hi: 0.008353046607226133, alpha: 0.07994918510656293}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.047680286690592766, theta_hi: 0.11522212252020836, alpha: 0.09146550536495145}
+        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: 1, theta_lo: 0.02985972911119461, theta_hi: 0.04265693575143814, alpha: 0.08333330344851732}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.012843386270105839, theta_hi: 0.6525411903858185, alpha: 0.0839150987258622}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.24671721458435059, theta_hi: 0.6165732145309448, alpha: 0.09319788300980995}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.3070010542869568, theta_hi: 1.2861132621765137, alpha: 0.07916237349208056}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.5484764575958252, theta_hi: 0.9767982363700867, alpha: 0.09183749348026246}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.0036175011191517115, theta_hi: 0.004344817250967026, alpha: 0.1041031095116522}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 2.306423544883728, theta_hi: 2.66507625579834, alpha: 0.09382785954618693}
+        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: 1, theta_lo: 0.0013888889225199819, theta_hi: 0.004166666767559946, alpha: 0.0903213308061364}
+        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.02638888917863369, alpha: 0.0946063935923697}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.6370451748371124, theta_hi: 2.085668444633484, alpha: 0.08885330301804299}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.03239992819726467, theta_hi: 0.060034237802028656, alpha: 0.08823386649464092}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.017743095755577087, theta_hi: 0.0330330915749073, alpha: 0.08555970853556769}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.007562521379441023, theta_hi: 0.01859270129352808, alpha: 0.08564215161014967}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.3198347091674805, theta_hi: 7.786541700363159, alpha: 0.09290830975476813}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: 1, theta_lo: 0.2385711595416069, theta_hi: 0.28715062141418457, alpha: 0.09525846724087703}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.001467946800403297, theta_hi: 0.0022899301256984472, alpha: 0.08993871859354152}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 1.5586068911943585e-05, theta_hi: 1.1379051208496094, alpha: 0.09903368659068763}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08372774347662926, theta_hi: 0.17615552246570587, alpha: 0.09388315345258842}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.38719066977500916, theta_hi: 0.7673956155776978, alpha: 0.09833592066569177}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.020133720710873604, theta_hi: 0.0229418333619833, alpha: 0.0907997847308276}
+        - {feature: 4, name: B3_mean_diff_cut_0.45, kind: interval, polarity: 1, theta_lo: 0.0001497193516115658, theta_hi: 0.00035598219255916774, alpha: 0.09213977043973291}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.014919670764356852, alpha: 0.090726012799717}
+        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.03546060994267464, theta_hi: 0.04472514055669308, alpha: 0.08361230423240067}
+        - {feature: 34, name: B3_mean_diff_cut_4.95, kind: interval, polarity: -1, theta_lo: 0.07284967973828316, theta_hi: 0.08879806101322174, alpha: 0.09689374649061362}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.9145374298095703, theta_hi: 3.9765329360961914, alpha: 0.0883538717898667}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.033185968175530434, theta_hi: 0.14531036466360092, alpha: 0.08244388605571609}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.11483026295900345, theta_hi: 0.4137304276227951, alpha: 0.08181117247630851}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.9392724335193634, theta_hi: 0.9790387749671936, alpha: 0.08880637049868072}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.5814989507198334, theta_hi: 0.7734432816505432, alpha: 0.0976549492671133}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.899264693260193, theta_hi: 5.865622043609619, alpha: 0.08157014240293683}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.08075786754488945, theta_hi: 0.5602485239505768, alpha: 0.08771557524228407}
+        - {feature: 19, name: B3_mean_diff_cut_2.7, kind: interval, polarity: 1, theta_lo: 0.008996857795864344, theta_hi: 0.026090591214597225, alpha: 0.0880561875083157}
+        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.09609411284327507, theta_hi: 0.2513047754764557, alpha: 0.08524233149311564}
+        - {feature: 78, name: B4_std_diff_cut_4.05, kind: interval, polarity: 1, theta_lo: 0.14237630367279053, theta_hi: 0.23685289174318314, alpha: 0.09029840542078785}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.08683575317263603, theta_hi: 0.18821381777524948, alpha: 0.08572498071795294}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.07598360627889633, theta_hi: 0.1673165261745453, alpha: 0.09212817545665024}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.006329069612547755, theta_hi: 0.009382260497659445, alpha: 0.08203796924961033}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 0.886359840631485, theta_hi: 2.66507625579834, alpha: 0.095853544528923}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: -1, theta_lo: 0.5017770826816559, theta_hi: 0.6121780276298523, alpha: 0.09767709748882548}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: 1, theta_lo: 0.7243135571479797, theta_hi: 0.9034395813941956, alpha: 0.09322183382502455}
+        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: 1, theta_lo: 0.026257521472871304, theta_hi: 0.035495052114129066, alpha: 0.08611174547839288}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.053337669000029564, theta_hi: 0.10455121099948883, alpha: 0.0872792813126124}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.336889863014221, theta_hi: 3.348002552986145, alpha: 0.08300705670205594}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.25255976617336273, theta_hi: 0.5528217256069183, alpha: 0.08816368422949321}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.02083333395421505, theta_hi: 0.15694444626569748, alpha: 0.09817833072896641}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1517617627978325, theta_hi: 0.6123477816581726, alpha: 0.09547439635385956}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.03823806531727314, theta_hi: 0.05183599516749382, alpha: 0.08483021530270153}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.00990555016323924, theta_hi: 0.012329031713306904, alpha: 0.0827237339227612}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.0007507458212785423, theta_hi: 0.0021255173487588763, alpha: 0.08553576806085451}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.18772777915000916, theta_hi: 0.636025607585907, alpha: 0.07767962399549284}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.23829017579555511, theta_hi: 0.7340737283229828, alpha: 0.08278653773654063}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.3731967359781265, theta_hi: 0.8577463328838348, alpha: 0.07560803388163047}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.09845675155520439, theta_hi: 0.11966890096664429, alpha: 0.08890004720260539}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.07336899638175964, theta_hi: 0.08733250200748444, alpha: 0.09455063547329684}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: 1, theta_lo: 0.0785750038921833, theta_hi: 0.10903529077768326, alpha: 0.08344083282831721}
+        - {feature: 153, name: B7_gaps_per_beam_thr_7.5, kind: interval, polarity: -1, theta_lo: 0.004166666767559946, theta_hi: 0.006944444729015231, alpha: 0.08580880338886991}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 23.24372673034668, theta_hi: 204.55850219726562, alpha: 0.08481791532931997}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.009534995071589947, theta_hi: 0.024958552792668343, alpha: 0.09259585200066685}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 2.0627686977386475, theta_hi: 4.281810760498047, alpha: 0.08716988636865122}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.7069339752197266, theta_hi: 2.9693822860717773, alpha: 0.0957071541348052}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0013882842031307518, theta_hi: 0.004111300455406308, alpha: 0.09754808933703249}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.01121886307373643, theta_hi: 0.026270481757819653, alpha: 0.08570397559706097}
+        - {feature: 41, name: B3_mean_diff_cut_6, kind: interval, polarity: -1, theta_lo: 0.07140932232141495, theta_hi: 0.1020052321255207, alpha: 0.07364725777804798}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.1408294513821602, theta_hi: 0.9511115252971649, alpha: 0.08851477997116387}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.007497958838939667, theta_hi: 0.009382260497659445, alpha: 0.08656146190947793}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: 1, theta_lo: 0.017806866206228733, theta_hi: 0.018813387490808964, alpha: 0.09110449953753297}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 2.3445082902908325, theta_hi: 16.45380687713623, alpha: 0.09139715916227067}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.15447013825178146, theta_hi: 0.2385711595416069, alpha: 0.09845504463737052}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.6292113661766052, theta_hi: 2.2781189680099487, alpha: 0.0819945811777218}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: -1, theta_lo: 0.03488863818347454, theta_hi: 0.08887284621596336, alpha: 0.08702929844201054}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.028891430236399174, theta_hi: 0.08711874857544899, alpha: 0.09679265487518318}
+        - {feature: 85, name: B4_std_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.2995261698961258, theta_hi: 0.421235129237175, alpha: 0.08843136128615496}
+        - {feature: 91, name: B4_std_diff_cut_6, kind: interval, polarity: -1, theta_lo: 0.36354467272758484, theta_hi: 0.43658018112182617, alpha: 0.08133494354343809}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.02809991594403982, theta_hi: 0.04480987414717674, alpha: 0.09370357558087511}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.14496003091335297, theta_hi: 0.308896079659462, alpha: 0.07922456919935354}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 6.53802752494812, theta_hi: 10.099034309387207, alpha: 0.0916084744412965}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8302417397499084, theta_hi: 1.6722768545150757, alpha: 0.08005782253640463}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.2304571270942688, theta_hi: 2.138028383255005, alpha: 0.08008676444137083}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.017684265971183777, theta_hi: 0.030464597046375275, alpha: 0.0827381940869077}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 2.1717597246170044, alpha: 0.08626776029977229}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.731827735900879, theta_hi: 34.65463447570801, alpha: 0.09338565425816922}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.23295024037361145, theta_hi: 1.7902793288230896, alpha: 0.08804046329811657}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: 1, theta_lo: -2.0031950498378137e-06, theta_hi: 6.228996426216327e-05, alpha: 0.09080025240562514}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.9931818246841431, theta_hi: 2.4377917051315308, alpha: 0.0823018603719753}
+        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08372774347662926, theta_hi: 0.1747562140226364, alpha: 0.0986348366544645}
+        - {feature: 114, name: B7_gaps_per_beam_thr_1.65, kind: interval, polarity: 1, theta_lo: 0.012500000186264515, theta_hi: 0.031944445334374905, alpha: 0.08657251748392422}
+        - {feature: 165, name: P2_perimeter, kind: interval, polarity: -1, theta_lo: 43.58275032043457, theta_hi: 86.4712142944336, alpha: 0.08586467011118921}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 5.865622043609619, theta_hi: 8.10924768447876, alpha: 0.07928547352137741}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.0094734993763268, theta_hi: 0.01354563981294632, alpha: 0.09173144974903388}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.012496486771851778, theta_hi: 0.07202718406915665, alpha: 0.08179333638150367}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.03402727283537388, theta_hi: 0.041043151170015335, alpha: 0.07483537624358155}
+        - {feature: 50, name: B3_mean_diff_cut_7.35, kind: interval, polarity: 1, theta_lo: 0.07886707037687302, theta_hi: 0.09823757037520409, alpha: 0.0905456220878563}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025656118523329496, theta_hi: 0.003536995965987444, alpha: 0.08766125765042218}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 0.6895073056221008, theta_hi: 3.1935991048812866, alpha: 0.09452719853711304}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.683253049850464, theta_hi: 13.14198923110962, alpha: 0.08299574330825424}
+        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: -1, theta_lo: 0.012500000186264515, theta_hi: 0.15694444626569748, alpha: 0.10146816284024023}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.24992748349905014, theta_hi: 0.3456916958093643, alpha: 0.0977556959617791}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.006342615000903606, theta_hi: 0.0074148583225905895, alpha: 0.09609772406385068}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0011825922993011773, theta_hi: 0.0022899301256984472, alpha: 0.08729480557945149}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.012614166364073753, theta_hi: 0.01667804177850485, alpha: 0.0884995303873907}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.49845293164253235, theta_hi: 0.8066866993904114, alpha: 0.08412023731742413}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.24271059781312943, theta_hi: 1.487537145614624, alpha: 0.0956669553152317}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: 4.517029628914315e-05, theta_hi: 1.776925504207611, alpha: 0.09126949811228086}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 2.4460349082946777, theta_hi: 3.089704394340515, alpha: 0.0848353811487965}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: -1, theta_lo: 0.24227569997310638, theta_hi: 0.32987818121910095, alpha: 0.08278430248176069}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.47668829560279846, theta_hi: 0.5788076221942902, alpha: 0.08775945571963834}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: -1, theta_lo: 0.05138888955116272, theta_hi: 0.08750000223517418, alpha: 0.0904328153027036}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.9800678789615631, theta_hi: 1.8964899778366089, alpha: 0.07667802920224165}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.18704888224601746, theta_hi: 0.4392661601305008, alpha: 0.0828984106016557}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: -1, theta_lo: 2.1597028970718384, theta_hi: 5.452392339706421, alpha: 0.07666162058116632}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: threshold, polarity: 1, theta: 0.004661751911044121, alpha: 0.08409110670228723}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.9030420184135437, theta_hi: 2.138493061065674, alpha: 0.09215555138992525}
     - positive: room
       negatives: [doorway]
-      calibration: {a: 0.2742642269664913, b: 0.42382817461857875}
-      rounds: 352
+      calibration: {a: 0.2869936770140697, b: 0.5504315970635358}
+      rounds: 384
       training_error: 0
-      validation_error: 0.005174996595396977
+      validation_error: 0.006503849216883462
       stumps:
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.2562822103500366, theta_hi: 1.168324053287506, alpha: 0.9933513551420236}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003122215042822063, theta_hi: 0.006615092977881432, alpha: 0.9195582120480652}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.1180555559694767, alpha: 0.6679450275544492}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.011521879583597183, theta_hi: 0.015761896036565304, alpha: 0.5930855943970377}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.00010540969742578454, theta_hi: 0.003261552774347365, alpha: 0.4291744588351199}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.18325956910848618, theta_hi: 2.2078415155410767, alpha: 0.3863020235332221}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.14860156923532486, theta_hi: 0.4870235025882721, alpha: 0.3777277709933387}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.65086078643799, theta_hi: 29.793513298034668, alpha: 0.46712836262813034}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.1444575190544128, theta_hi: 2.6188896894454956, alpha: 0.3957929711309865}
-        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: -1, theta_lo: 0.06652994453907013, theta_hi: 0.09195005893707275, alpha: 0.3685676765837353}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0384709239006042, theta_hi: 1.9460421204566956, alpha: 0.2977662977266432}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004363410407677293, theta_hi: 0.0050548771396279335, alpha: 0.3703377173652101}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.003195115481503308, theta_hi: 0.018415791913866997, alpha: 0.2792837440592721}
-        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.024912486784160137, theta_hi: 0.029086540453135967, alpha: 0.2784147555833277}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 0.8242094814777374, theta_hi: 1.6885533332824707, alpha: 0.2719422712308155}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.008376022800803185, theta_hi: 0.09113756939768791, alpha: 0.26038641989353783}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8228892087936401, theta_hi: 1.230791985988617, alpha: 0.25913503120384374}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.047173479571938515, theta_hi: 0.08166179060935974, alpha: 0.26686036715601835}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.05138888955116272, theta_hi: 0.10972222313284874, alpha: 0.2316539449754924}
-        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 34.381540298461914, alpha: 0.2657093453293042}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.706575870513916, theta_hi: 3.1291728019714355, alpha: 0.23654663167646273}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.014247490093111992, theta_hi: 0.02243968565016985, alpha: 0.22956515513372094}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005031287670135498, theta_hi: 0.009974570944905281, alpha: 0.2430428803877731}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.5394541025161743, theta_hi: 2.9583330154418945, alpha: 0.26395362153769464}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0015575094148516655, theta_hi: 0.0033123145112767816, alpha: 0.22770005802619508}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.45317715406417847, theta_hi: 0.9350101053714752, alpha: 0.272983892939905}
-        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.01806009840220213, theta_hi: 0.07582558691501617, alpha: 0.2616857992112682}
-        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.04307771287858486, theta_hi: 0.07661134004592896, alpha: 0.2569781846660062}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.5909736156463623, theta_hi: 2.251902461051941, alpha: 0.217657505694998}
-        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 9.797975508263335e-05, theta_hi: 0.0015761923277750611, alpha: 0.221998321801961}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022069037659093738, theta_hi: 0.004251493141055107, alpha: 0.20547867486017454}
-        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.012545617297291756, theta_hi: 0.019999099895358086, alpha: 0.22429584040723452}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.07260452955961227, theta_hi: 0.19388379156589508, alpha: 0.2248974968261665}
-        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.2338753417134285, theta_hi: 0.2892088294029236, alpha: 0.2171215550820246}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 2.399827718734741, alpha: 0.23449159453733573}
-        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13688182085752487, theta_hi: 0.19592127948999405, alpha: 0.2118126477336186}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.01628291793167591, theta_hi: 0.0739276073873043, alpha: 0.19692211654513941}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.004845599411055446, theta_hi: 0.14193857461214066, alpha: 0.1977540344178603}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.12398862093687057, theta_hi: 0.14227695018053055, alpha: 0.20879909446338923}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0014465114218182862, theta_hi: 0.0021599294850602746, alpha: 0.21760128328583342}
-        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.11918526887893677, theta_hi: 0.3079614043235779, alpha: 0.1843879037265561}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 3.4949004650115967, theta_hi: 9.899771213531494, alpha: 0.20360805423310727}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -1.0322712063789368, theta_hi: -0.27871549129486084, alpha: 0.1892552439359054}
-        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 26.119098663330078, alpha: 0.21239711281869741}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.48210015892982483, theta_hi: 1.690528154373169, alpha: 0.2269633660341559}
-        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -1.606884598004399e-05, theta_hi: 0.0064031099900603294, alpha: 0.2044999649354719}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1493457555770874, theta_hi: 6.774842023849487, alpha: 0.22863123276688269}
-        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.0890219546854496, theta_hi: 0.13541783392429352, alpha: 0.1760387529936057}
-        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008717305026948452, theta_hi: 0.0159846693277359, alpha: 0.19710357287495647}
-        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.011007548775523901, theta_hi: 0.020481658168137074, alpha: 0.20713826058439247}
-        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.014803529717028141, theta_hi: 0.01678246445953846, alpha: 0.18355872533324807}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.025450349785387516, theta_hi: 0.04615587554872036, alpha: 0.19376662680966178}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.5430555641651154, theta_hi: 0.840277761220932, alpha: 0.18829924366665307}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.3767004013061523, alpha: 0.1890468943821607}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.05545707978308201, theta_hi: 0.09116226807236671, alpha: 0.18567142522935345}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003241670783609152, theta_hi: 0.006615092977881432, alpha: 0.1937921557621907}
-        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 0.0006004027673043311, theta_hi: 0.006434935377910733, alpha: 0.2199078072534755}
-        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.1747233122587204, theta_hi: 0.41141974925994873, alpha: 0.17574337277611393}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.2871019244194031, theta_hi: 0.5316957831382751, alpha: 0.17881057594902888}
-        - {feature: 4, name: B3_mean_diff_cut_0.45, kind: interval, polarity: 1, theta_lo: 1.3443397165247006e-05, theta_hi: 0.0002513426006771624, alpha: 0.19373462528656055}
-        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03339216485619545, theta_hi: 0.03793976455926895, alpha: 0.18193840673389838}
-        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03967464528977871, theta_hi: 0.06671107187867165, alpha: 0.1685930477870424}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.014170022681355476, theta_hi: 0.09843623638153076, alpha: 0.18646801279119274}
-        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.006323728710412979, alpha: 0.20316494101743682}
-        - {feature: 96, name: B4_std_diff_cut_6.75, kind: interval, polarity: 1, theta_lo: 0.4000079780817032, theta_hi: 0.4581766575574875, alpha: 0.17738851366254738}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18779825419187546, theta_hi: 0.2526635378599167, alpha: 0.1919689737198718}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.001284073106944561, theta_hi: 0.0033123145112767816, alpha: 0.17778121640016434}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8851543962955475, theta_hi: 1.230791985988617, alpha: 0.22499412983856967}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.019989047199487686, theta_hi: 0.06139424443244934, alpha: 0.19061377267165422}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.6245205402374268, theta_hi: 2.223963975906372, alpha: 0.1664391140095556}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.08744949847459793, theta_hi: 0.10710249096155167, alpha: 0.15394827719413876}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.18225278705358505, theta_hi: 0.28700654208660126, alpha: 0.19069259997641302}
-        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.011840364430099726, theta_hi: 0.05430491268634796, alpha: 0.15390933118038785}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.07230932265520096, theta_hi: 0.1301804929971695, alpha: 0.17341590205381016}
-        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.009351469576358795, theta_hi: 0.026549067348241806, alpha: 0.1641871932360779}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0016552803572267294, theta_hi: 0.0033123145112767816, alpha: 0.16060402253161812}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.9286394119262695, theta_hi: 4.128647565841675, alpha: 0.18785620878369277}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 2.425780177116394, alpha: 0.17644440033397746}
-        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.01752540562301874, theta_hi: 0.02321402821689844, alpha: 0.1670860375843769}
-        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: 1.902492158478708e-06, theta_hi: 0.005440899869427085, alpha: 0.1450083626488011}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.0902777798473835, alpha: 0.16151612975463103}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.6875, theta_hi: 0.9208333194255829, alpha: 0.18638023500737014}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08651601150631905, theta_hi: 0.11419761553406715, alpha: 0.15769676949500483}
-        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.9722623527050018, theta_hi: 0.9743629097938538, alpha: 0.1749822707759463}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.18188835680484772, theta_hi: 0.2313798889517784, alpha: 0.17127294059951562}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004198021022602916, theta_hi: 0.007808668306097388, alpha: 0.16508151848599417}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.06422639265656471, theta_hi: 0.08118827641010284, alpha: 0.1807938956251019}
-        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.10446906089782715, theta_hi: 0.12382528930902481, alpha: 0.17392762331926936}
-        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.05031580477952957, theta_hi: 0.05475522391498089, alpha: 0.17213787248319673}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 1.9984020590782166, alpha: 0.15864237282815793}
-        - {feature: 40, name: B3_mean_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.1074540913105011, theta_hi: 0.1406729519367218, alpha: 0.19918568461946692}
-        - {feature: 161, name: B15_rel_gaps_per_beam_thr_0.5, kind: interval, polarity: 1, theta_lo: 0.012500000186264515, theta_hi: 0.031944445334374905, alpha: 0.17798187986595823}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025561529910191894, theta_hi: 0.0049458525609225035, alpha: 0.1561680841215882}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004198021022602916, theta_hi: 0.005555566633120179, alpha: 0.17300170491926703}
-        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.04277840070426464, theta_hi: 0.07161211967468262, alpha: 0.17051693843538518}
-        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.008058820851147175, theta_hi: 0.041612494736909866, alpha: 0.1601766164173771}
-        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.020711292512714863, theta_hi: 0.07726620510220528, alpha: 0.15241789674256473}
-        - {feature: 197, name: P8_hu3, kind: interval, polarity: -1, theta_lo: 0.0012521452736109495, theta_hi: 0.23919100314378738, alpha: 0.1581078186800807}
-        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.007079230155795813, theta_hi: 0.023590106517076492, alpha: 0.17713227328993295}
-        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.0338693019002676, theta_hi: 0.03793976455926895, alpha: 0.14451154522553616}
-        - {feature: 122, name: B7_gaps_per_beam_thr_2.85, kind: interval, polarity: 1, theta_lo: 0.0013888889225199819, theta_hi: 0.006944444729015231, alpha: 0.16742864914801514}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.014170022681355476, theta_hi: 0.025450349785387516, alpha: 0.1414364095162661}
-        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.013840858358889818, theta_hi: 0.020369520410895348, alpha: 0.19736147590516845}
-        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.2824666351079941, theta_hi: 0.3488967716693878, alpha: 0.15924500218964768}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.42209838330745697, theta_hi: 0.8851543962955475, alpha: 0.1461926911768289}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.006561271380633116, theta_hi: 0.00894366204738617, alpha: 0.14953007527101994}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.5316957831382751, theta_hi: 0.6622370481491089, alpha: 0.1667320540219329}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.013245495036244392, theta_hi: 0.014399412088096142, alpha: 0.16790088458694585}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.4956597089767456, alpha: 0.15274635939842815}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.31938648223877, theta_hi: 56.247575759887695, alpha: 0.15716277341522905}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 1.9514739513397217, theta_hi: 2.52125883102417, alpha: 0.15477905145800358}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.19306381046772003, theta_hi: 1.006811261177063, alpha: 0.14933791595200357}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.48210015892982483, theta_hi: 1.0523127317428589, alpha: 0.15146682396823585}
-        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: -1, theta_lo: 0.011179259046912193, theta_hi: 0.017316241748631, alpha: 0.18069550329500098}
-        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.27128612995147705, theta_hi: 0.42098602652549744, alpha: 0.13701007100635923}
-        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.01806009840220213, theta_hi: 0.07582558691501617, alpha: 0.15581517509547888}
-        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.011915888637304306, theta_hi: 0.03033967036753893, alpha: 0.15904837643904748}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.0866073369979858, theta_hi: 1.230791985988617, alpha: 0.16210417726856793}
-        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.020289665088057518, alpha: 0.18160737311526928}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0038100271485745907, theta_hi: 0.0049458525609225035, alpha: 0.15671025928787244}
-        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.02417030930519104, theta_hi: 0.03953723423182964, alpha: 0.1854991666120648}
-        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.003806716878898442, theta_hi: 0.00824924185872078, alpha: 0.15548721526103917}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -0.27871549129486084, theta_hi: 1.8175162076950073, alpha: 0.17587534406376443}
-        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.17536479234695435, theta_hi: 0.27094291150569916, alpha: 0.1631149974209133}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.08750000223517418, alpha: 0.18792888998379761}
-        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.3332790583372116, theta_hi: 0.7117873728275299, alpha: 0.16510215277023738}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4870235025882721, theta_hi: 1.144542396068573, alpha: 0.15161949110836873}
-        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.011840364430099726, theta_hi: 0.05430491268634796, alpha: 0.1511802631289281}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.522000789642334, theta_hi: 2.9583330154418945, alpha: 0.16381783284762702}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.912294328212738, theta_hi: 3.1291728019714355, alpha: 0.16593793681381927}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.007122252834960818, theta_hi: 0.009974570944905281, alpha: 0.15111897155555287}
-        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.0064036184921860695, alpha: 0.15734260358511445}
-        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.04248431883752346, theta_hi: 0.07661134004592896, alpha: 0.1676969769655382}
-        - {feature: 76, name: B4_std_diff_cut_3.75, kind: interval, polarity: 1, theta_lo: 0.20747792720794678, theta_hi: 0.2719978243112564, alpha: 0.15167479015414984}
-        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.022435488179326057, theta_hi: 0.03165851905941963, alpha: 0.15666400541850528}
-        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.012315348256379366, theta_hi: 0.023814168758690357, alpha: 0.16177249743991473}
-        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.07103153318166733, theta_hi: 0.08551351726055145, alpha: 0.1660133056177103}
-        - {feature: 80, name: B4_std_diff_cut_4.35, kind: interval, polarity: -1, theta_lo: 0.27128612995147705, theta_hi: 0.30082719027996063, alpha: 0.15889330382787611}
-        - {feature: 71, name: B4_std_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.17128335684537888, theta_hi: 0.20616701990365982, alpha: 0.1547635287651617}
-        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.009562096558511257, theta_hi: 0.01686159148812294, alpha: 0.14362549630864616}
-        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 33.8937873840332, alpha: 0.16859272639117615}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025371889350935817, theta_hi: 0.0049458525609225035, alpha: 0.14472514133612}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: -1, theta_lo: 0.08676881715655327, theta_hi: 0.11419761553406715, alpha: 0.15945697513030846}
-        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.035035813227295876, theta_hi: 0.03704780340194702, alpha: 0.17543833344325782}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.09861111268401146, alpha: 0.16857532150005453}
-        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -2.633361600601347e-05, theta_hi: 1.8197727513324935e-05, alpha: 0.1719347169377047}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.39487358927726746, theta_hi: 0.7674684226512909, alpha: 0.18206764607457773}
-        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.4000151604413986, theta_hi: 0.6115696728229523, alpha: 0.14601763074729415}
-        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.021009359508752823, theta_hi: 0.041612494736909866, alpha: 0.15029836210955713}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.008107044734060764, theta_hi: 0.009691831655800343, alpha: 0.1354916872791664}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0029245506739243865, theta_hi: 0.014459682162851095, alpha: 0.13915508682013658}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.6297922134399414, alpha: 0.15517315218197017}
-        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.14328886568546295, theta_hi: 0.6493059694766998, alpha: 0.15699304363307445}
-        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.008058820851147175, theta_hi: 0.014762576669454575, alpha: 0.15177234577536738}
-        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -4.588851254538895e-07, theta_hi: 0.0064031099900603294, alpha: 0.14743378897362638}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.0131847457960248, theta_hi: 0.017638000659644604, alpha: 0.13979410689203817}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: 1, theta_lo: 0.00894366204738617, theta_hi: 0.11692031100392342, alpha: 0.13271927000340855}
-        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.06692195311188698, theta_hi: 0.11148639023303986, alpha: 0.15137640777616815}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 3.4949004650115967, theta_hi: 3.7629523277282715, alpha: 0.14827904390554303}
-        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.5136064291000366, theta_hi: 0.788201630115509, alpha: 0.15012649030255204}
-        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: -1, theta_lo: 0.006697718985378742, theta_hi: 0.011027976404875517, alpha: 0.14171643230285114}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0012363867135718465, theta_hi: 0.0033123145112767816, alpha: 0.14705861429609288}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.788962483406067, theta_hi: 3.1328660249710083, alpha: 0.1730835773879432}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 2.609267234802246, alpha: 0.1471741127660501}
-        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.030670455656945705, theta_hi: 0.03947652690112591, alpha: 0.16912364402231367}
-        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.03679828345775604, theta_hi: 0.07161211967468262, alpha: 0.16380802979832515}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: -1, theta_lo: 0.014170022681355476, theta_hi: 0.05369988642632961, alpha: 0.1587855468844568}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029694876866415143, theta_hi: 0.005643833894282579, alpha: 0.13421363959372484}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.021143851801753044, theta_hi: 0.06422639265656471, alpha: 0.15034685237840076}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022113798186182976, theta_hi: 0.0033123145112767816, alpha: 0.16344917234983597}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.4180417656898499, theta_hi: 1.9759563207626343, alpha: 0.1632983027248086}
-        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.009077857714146376, theta_hi: 0.028727236203849316, alpha: 0.14298586439341776}
-        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.017931106500327587, theta_hi: 0.029250035993754864, alpha: 0.13770241668847313}
-        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.025215337984263897, theta_hi: 0.05577699467539787, alpha: 0.16222735711951644}
-        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.017194083891808987, theta_hi: 0.07277907058596611, alpha: 0.1416040314579449}
-        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.022468949668109417, theta_hi: 0.04615587554872036, alpha: 0.13819669630120637}
-        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.36980387568473816, theta_hi: 0.3961552232503891, alpha: 0.15404391264425005}
-        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 2.933093547821045, theta_hi: 4.1195971965789795, alpha: 0.16100749813167625}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0032902180682867765, theta_hi: 0.003855314338579774, alpha: 0.14863688232778094}
-        - {feature: 120, name: B7_gaps_per_beam_thr_2.55, kind: interval, polarity: -1, theta_lo: 0.009722222574055195, theta_hi: 0.031944445334374905, alpha: 0.14331094506781178}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.11630917713046074, theta_hi: 0.19388379156589508, alpha: 0.1768072728213949}
-        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.022440314292907715, theta_hi: 0.05710011534392834, alpha: 0.13723516384796364}
-        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.0165559658780694, theta_hi: 0.021210016682744026, alpha: 0.15337995848872654}
-        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.013200793415307999, theta_hi: 0.03698966093361378, alpha: 0.1541846027367938}
-        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: 1, theta_lo: 0.33937570452690125, theta_hi: 0.37122081220149994, alpha: 0.15425752851845806}
-        - {feature: 82, name: B4_std_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.2937810719013214, theta_hi: 0.31701895594596863, alpha: 0.17218116891003685}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 18.31938648223877, theta_hi: 21.606411933898926, alpha: 0.14065485736822117}
-        - {feature: 90, name: B4_std_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.4477827847003937, theta_hi: 0.5203613936901093, alpha: 0.16853632976119703}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.019907288253307343, theta_hi: 0.09607069566845894, alpha: 0.14626767910627683}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.21044351905584335, theta_hi: 0.26991379261016846, alpha: 0.13443691155268128}
-        - {feature: 116, name: B7_gaps_per_beam_thr_1.95, kind: interval, polarity: 1, theta_lo: 0.004166666767559946, theta_hi: 0.009722222574055195, alpha: 0.1438856456989105}
-        - {feature: 84, name: B4_std_diff_cut_4.95, kind: interval, polarity: -1, theta_lo: 0.15743385255336761, theta_hi: 0.28130321204662323, alpha: 0.1533848000671955}
-        - {feature: 79, name: B4_std_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.28199465572834015, theta_hi: 0.4033399671316147, alpha: 0.1302852920763616}
-        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 4.919804573059082, theta_hi: 6.045631170272827, alpha: 0.13876948112279613}
-        - {feature: 213, name: S_max_side_length, kind: threshold, polarity: 1, theta: 6.063517332077026, alpha: 0.15224512707325427}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 61.4562931060791, theta_hi: 77.27932739257812, alpha: 0.1459542167345045}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.02361111156642437, theta_hi: 0.09861111268401146, alpha: 0.1551473972522224}
-        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.023218032903969288, theta_hi: 0.16647593677043915, alpha: 0.13790593044568825}
-        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0011308184475637972, theta_hi: 0.0021900262217968702, alpha: 0.15992208075221095}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.42760567367076874, theta_hi: 2.2951079607009888, alpha: 0.1426437454184744}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.1317387893795967, theta_hi: 0.25960673391819, alpha: 0.15192223276281244}
-        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: -7.512956653954461e-05, theta_hi: 0.0004543300747172907, alpha: 0.17064603072530876}
-        - {feature: 40, name: B3_mean_diff_cut_5.85, kind: interval, polarity: -1, theta_lo: 0.06644520163536072, theta_hi: 0.1406729519367218, alpha: 0.14887356107165148}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029694876866415143, theta_hi: 0.0038744640769436955, alpha: 0.15322908616161157}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.008376022800803185, theta_hi: 0.16044487804174423, alpha: 0.14444959244235422}
-        - {feature: 48, name: B3_mean_diff_cut_7.05, kind: interval, polarity: 1, theta_lo: 0.07636816799640656, theta_hi: 0.08737093582749367, alpha: 0.13769604185029632}
-        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.12252230569720268, theta_hi: 0.13098233193159103, alpha: 0.15750947749969246}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 17.65086078643799, theta_hi: 29.765183448791504, alpha: 0.14723813412975228}
-        - {feature: 63, name: B4_std_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.01806009840220213, theta_hi: 0.07582558691501617, alpha: 0.13665421595007124}
-        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.008107044734060764, theta_hi: 0.011265098117291927, alpha: 0.14415746456281844}
-        - {feature: 66, name: B4_std_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.05337644927203655, theta_hi: 0.14040660858154297, alpha: 0.14172918340147084}
-        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: 1, theta_lo: 0.004284068709239364, theta_hi: 0.01591322384774685, alpha: 0.12632402978793314}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.07038481533527374, theta_hi: 0.09092825651168823, alpha: 0.1383208477437381}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0013886218657717109, theta_hi: 0.0033123145112767816, alpha: 0.14260895419227812}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8851543962955475, theta_hi: 1.230791985988617, alpha: 0.17181851380278013}
-        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.638837456703186, theta_hi: 0.8987145125865936, alpha: 0.14386476997051673}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.17941899597644806, theta_hi: 0.5071536004543304, alpha: 0.14394636664099383}
-        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.023590106517076492, theta_hi: 0.08776935935020447, alpha: 0.14574531546653702}
-        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.002436994924210012, theta_hi: 0.06692195311188698, alpha: 0.14078010236258637}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.41377921402454376, theta_hi: 1.1887202858924866, alpha: 0.133580119053796}
-        - {feature: 105, name: B7_gaps_per_beam_thr_0.3, kind: interval, polarity: 1, theta_lo: 0.04027777910232544, theta_hi: 0.12361111119389534, alpha: 0.15580274436346847}
-        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9471818208694458, theta_hi: 0.9720270335674286, alpha: 0.15562581453512356}
-        - {feature: 110, name: B7_gaps_per_beam_thr_1.05, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.01805555634200573, alpha: 0.15395039993739673}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.5228358805179596, theta_hi: 0.8035820722579956, alpha: 0.1470269062268445}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.6538978815078735, theta_hi: 0.7509582042694092, alpha: 0.14358131808988533}
-        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.12024422734975815, theta_hi: 0.17472614347934723, alpha: 0.1630898766524488}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.251902461051941, theta_hi: 2.386394500732422, alpha: 0.1382970369797925}
-        - {feature: 210, name: S_eccentricity, kind: interval, polarity: 1, theta_lo: 0.30262985825538635, theta_hi: 0.48053593933582306, alpha: 0.15974716355158186}
-        - {feature: 81, name: B4_std_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.279329776763916, theta_hi: 0.3085077702999115, alpha: 0.14301027144860515}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0029245506739243865, theta_hi: 0.014896873384714127, alpha: 0.1580988284525448}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: -1, theta_lo: 1.7683153748512268, theta_hi: 2.052780032157898, alpha: 0.13860981238573483}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.1493457555770874, theta_hi: 4.425034999847412, alpha: 0.1472402457750101}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.021990162320435047, theta_hi: 0.06282356008887291, alpha: 0.12628026171250403}
-        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.02608954906463623, theta_hi: 0.03947652690112591, alpha: 0.14279095207817274}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.108284056186676, theta_hi: 2.5394541025161743, alpha: 0.14447487793228989}
-        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 17.191462516784668, theta_hi: 40.20005416870117, alpha: 0.12881384710250154}
-        - {feature: 43, name: B3_mean_diff_cut_6.3, kind: interval, polarity: -1, theta_lo: 0.08280820772051811, theta_hi: 0.14314541965723038, alpha: 0.14394442233560645}
-        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 9.151458289125003e-05, theta_hi: 0.004693221300840378, alpha: 0.14440559168656886}
-        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: 1, theta_lo: 0.4106498807668686, theta_hi: 0.9055601358413696, alpha: 0.14837435811211536}
-        - {feature: 124, name: B7_gaps_per_beam_thr_3.15, kind: interval, polarity: 1, theta_lo: 0.009722222574055195, theta_hi: 0.01805555634200573, alpha: 0.14761535453095367}
-        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.03339216485619545, theta_hi: 0.035807110369205475, alpha: 0.16327116377145628}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.004970527952536941, theta_hi: 0.005547263193875551, alpha: 0.14970277124557888}
-        - {feature: 86, name: B4_std_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.19412635266780853, theta_hi: 0.4256907105445862, alpha: 0.15299738849060274}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: -0.27871549129486084, theta_hi: 1.8175162076950073, alpha: 0.1330399233998729}
-        - {feature: 18, name: B3_mean_diff_cut_2.55, kind: interval, polarity: -1, theta_lo: 0.026273351162672043, theta_hi: 0.03165851905941963, alpha: 0.14234845189016684}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0012947568902745843, theta_hi: 0.0033123145112767816, alpha: 0.12422608377595915}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.8851543962955475, theta_hi: 1.230791985988617, alpha: 0.1477781712285212}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.1501023769378662, theta_hi: 2.117521286010742, alpha: 0.125648022329621}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.001716326572932303, theta_hi: 0.0033123145112767816, alpha: 0.15267929871131766}
-        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.1532423123717308, theta_hi: 0.7117873728275299, alpha: 0.1649223065041722}
-        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.006974223302677274, theta_hi: 0.00802434328943491, alpha: 0.15868030326144025}
-        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004431350389495492, theta_hi: 0.020289665088057518, alpha: 0.15999345740680132}
-        - {feature: 46, name: B3_mean_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.06644680723547935, theta_hi: 0.07938705012202263, alpha: 0.14182086662581214}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.7846997678279877, theta_hi: 1.0650430917739868, alpha: 0.147913158613899}
-        - {feature: 33, name: B3_mean_diff_cut_4.8, kind: interval, polarity: -1, theta_lo: 0.08087578043341637, theta_hi: 0.09032787010073662, alpha: 0.16139109475349792}
-        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.009351469576358795, theta_hi: 0.017923399806022644, alpha: 0.1575513089166709}
-        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.00888841412961483, theta_hi: 0.02417030930519104, alpha: 0.13815670896817092}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: -1, theta_lo: 0.06422639265656471, theta_hi: 0.2313798889517784, alpha: 0.1399851580802248}
-        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13688182085752487, theta_hi: 0.20241741091012955, alpha: 0.13501206715146685}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.11214475706219673, theta_hi: 0.18748143315315247, alpha: 0.16593725810291568}
-        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.09166552126407623, theta_hi: 0.151774562895298, alpha: 0.13102331647421872}
-        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.006561271380633116, theta_hi: 0.00894366204738617, alpha: 0.14316875764425288}
-        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: 1, theta_lo: 0.04092738777399063, theta_hi: 0.04248431883752346, alpha: 0.15134514873585564}
-        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: -1, theta_lo: 0.031429700553417206, theta_hi: 0.03507442772388458, alpha: 0.167378130905285}
-        - {feature: 90, name: B4_std_diff_cut_5.85, kind: interval, polarity: 1, theta_lo: 0.3431248068809509, theta_hi: 0.4477827847003937, alpha: 0.13094839048536785}
-        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.04521492123603821, theta_hi: 0.05813671834766865, alpha: 0.14692941777416527}
-        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: 1, theta_lo: 0.14364491403102875, theta_hi: 0.2338753417134285, alpha: 0.15427861722167727}
-        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.03444458171725273, theta_hi: 0.08846230059862137, alpha: 0.13406471923438806}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.013969419058412313, theta_hi: 0.10801562666893005, alpha: 0.14617262523275856}
-        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.1317387893795967, theta_hi: 0.18686825037002563, alpha: 0.14476193506270285}
-        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -2.2327338228933513e-05, theta_hi: 0.00017859337094705552, alpha: 0.16160324361186718}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.38508370518684387, theta_hi: 1.50424724817276, alpha: 0.13308257311570246}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.11630917713046074, theta_hi: 0.19388379156589508, alpha: 0.14939430903411147}
-        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.19542226195335388, theta_hi: 0.4047810137271881, alpha: 0.14333162733274876}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.58124828338623, theta_hi: 37.45425224304199, alpha: 0.13197033010731243}
-        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.912294328212738, theta_hi: 6.093268156051636, alpha: 0.13875724915714005}
-        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.017535841092467308, theta_hi: 0.02029129397124052, alpha: 0.12850046447677635}
-        - {feature: 21, name: B3_mean_diff_cut_3, kind: interval, polarity: 1, theta_lo: 0.032645588740706444, theta_hi: 0.03842037171125412, alpha: 0.14014687588709943}
-        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: -1, theta_lo: 0.2484121024608612, theta_hi: 0.2896726578474045, alpha: 0.1380339070287469}
-        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004363410407677293, theta_hi: 0.008697341196238995, alpha: 0.1619153658975725}
-        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.1293841302394867, theta_hi: 0.1450708955526352, alpha: 0.16220044089401742}
-        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008717305026948452, theta_hi: 0.018149838782846928, alpha: 0.16504253647656786}
-        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0031831363448873162, theta_hi: 0.003855314338579774, alpha: 0.1453102978780519}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.07812735810875893, theta_hi: 0.10556115210056305, alpha: 0.13766039280058373}
-        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: 1, theta_lo: 0.16181960701942444, theta_hi: 0.21290022134780884, alpha: 0.1355610748936234}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 30.931636810302734, theta_hi: 38.884145736694336, alpha: 0.13349278202176576}
-        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.7069444358348846, theta_hi: 0.784722238779068, alpha: 0.1397539720386725}
-        - {feature: 102, name: B5_mean_length, kind: interval, polarity: -1, theta_lo: 2.223963975906372, theta_hi: 3.1638684272766113, alpha: 0.13409411139608005}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0025371889350935817, theta_hi: 0.0049458525609225035, alpha: 0.13967154685183042}
-        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.014613380189985037, theta_hi: 0.016058861277997494, alpha: 0.15268035353327575}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.19306381046772003, theta_hi: 1.230791985988617, alpha: 0.16156771377134846}
-        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.013245495036244392, theta_hi: 0.015680300071835518, alpha: 0.14850004832699004}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: 1, theta_lo: 0.4870235025882721, theta_hi: 1.0866073369979858, alpha: 0.13533088146720396}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 1.788962483406067, theta_hi: 2.905973196029663, alpha: 0.13128647795679643}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0022071858402341604, theta_hi: 0.0049458525609225035, alpha: 0.13915338164588806}
-        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.023218032903969288, theta_hi: 0.07413434609770775, alpha: 0.15581932851204727}
-        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.1405121609568596, theta_hi: 0.26991379261016846, alpha: 0.13314404889850365}
-        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.09116226807236671, theta_hi: 0.5071536004543304, alpha: 0.17075437037860972}
-        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: 1, theta_lo: 0.017728101462125778, theta_hi: 0.03651261702179909, alpha: 0.15242949941179137}
-        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.009562096558511257, theta_hi: 0.01686159148812294, alpha: 0.15114469972433978}
-        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.1357610523700714, theta_hi: 0.29690125584602356, alpha: 0.1302223352388819}
-        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.012364563532173634, theta_hi: 0.025337996892631054, alpha: 0.13447858143914276}
-        - {feature: 23, name: B3_mean_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.036848677322268486, theta_hi: 0.07161211967468262, alpha: 0.17106076930427155}
-        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.04316849634051323, theta_hi: 0.06139424443244934, alpha: 0.15377795239655692}
-        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: 1, theta_lo: 0.0029245506739243865, theta_hi: 0.013095373287796974, alpha: 0.14299098309254618}
-        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 37.45425224304199, alpha: 0.14444885322208498}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.7311710715293884, alpha: 0.129436004008866}
-        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.03593703545629978, theta_hi: 0.0739276073873043, alpha: 0.14082149752441372}
-        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.9337511658668518, theta_hi: 2.4521875381469727, alpha: 0.13993010125847236}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: 1, theta_lo: 0.06303142383694649, theta_hi: 0.09438381344079971, alpha: 0.13252757001357945}
-        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.19077403843402863, theta_hi: 0.26287350058555603, alpha: 0.14750006524877918}
-        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.03940729238092899, theta_hi: 0.15368852019309998, alpha: 0.14010606711087775}
-        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 27.012499809265137, theta_hi: 38.70391845703125, alpha: 0.13543731450865903}
-        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.961786538362503, theta_hi: 0.9733076095581055, alpha: 0.13302487832368165}
-        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.1887202858924866, alpha: 0.14788582793299454}
-        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.9701175689697266, theta_hi: 7.008042573928833, alpha: 0.13164574792963327}
-        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.04618756286799908, theta_hi: 0.04899275861680508, alpha: 0.12948992660336378}
-        - {feature: 0, name: B1_mean_diff, kind: interval, polarity: 1, theta_lo: 0.15253205597400665, theta_hi: 0.18834934383630753, alpha: 0.15624179057976656}
-        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: threshold, polarity: 1, theta: 0.09861111268401146, alpha: 0.15048808172922037}
-        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.17835891246795654, theta_hi: 0.27094291150569916, alpha: 0.14020419619345548}
-        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.23135849833488464, theta_hi: 0.2728220522403717, alpha: 0.12719708501954605}
-        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.35619883239269257, theta_hi: 1.6848861575126648, alpha: 0.14386249563727777}
-        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.015815405175089836, theta_hi: 0.026765714399516582, alpha: 0.16484164709934085}
-        - {feature: 97, name: B4_std_diff_cut_6.9, kind: interval, polarity: 1, theta_lo: 0.3487086445093155, theta_hi: 0.3867415189743042, alpha: 0.15749888978332355}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.007122252834960818, theta_hi: 0.007823002059012651, alpha: 0.14653238355603143}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0009736349747981876, theta_hi: 0.0033123145112767816, alpha: 0.13984322863185372}
-        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.9502895176410675, theta_hi: 1.230791985988617, alpha: 0.13152471240014013}
-        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13688182085752487, theta_hi: 0.20241741091012955, alpha: 0.13723907296846855}
-        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0004883867513854057, theta_hi: 0.0013886218657717109, alpha: 0.13850354281091498}
-        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.04354662820696831, theta_hi: 0.09070352092385292, alpha: 0.13630985191363537}
-        - {feature: 39, name: B3_mean_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.08694330602884293, theta_hi: 0.16958660632371902, alpha: 0.15183699860716213}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0022069037659093738, theta_hi: 0.00829252414405346, alpha: 0.14558298254497457}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.008376022800803185, theta_hi: 0.10280118882656097, alpha: 0.13245182714414236}
-        - {feature: 156, name: B10_minima_angle, kind: threshold, polarity: 1, theta: 2.5394541025161743, alpha: 0.12960857016750438}
-        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.366171658039093, alpha: 0.14303021010567943}
-        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.1354752853512764, theta_hi: 0.26320864260196686, alpha: 0.1417713213505113}
-        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.039756812155246735, theta_hi: 0.1293841302394867, alpha: 0.13952721192818832}
-        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -1.606884598004399e-05, theta_hi: 0.0064031099900603294, alpha: 0.14610600808036012}
-        - {feature: 97, name: B4_std_diff_cut_6.9, kind: interval, polarity: -1, theta_lo: 0.3867415189743042, theta_hi: 0.4107545465230942, alpha: 0.15387729247159376}
-        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.02883176226168871, theta_hi: 0.03444458171725273, alpha: 0.14603903972870688}
-        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0038100271485745907, theta_hi: 0.0049458525609225035, alpha: 0.14830747822514273}
-        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.38508370518684387, theta_hi: 1.0523127317428589, alpha: 0.14184217237411242}
-        - {feature: 165, name: P2_perimeter, kind: interval, polarity: 1, theta_lo: 39.68050193786621, theta_hi: 77.27932739257812, alpha: 0.14532713404746922}
-        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.5979057252407074, theta_hi: 0.8257390856742859, alpha: 0.12844730000620985}
-        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.07819496095180511, theta_hi: 0.19611027836799622, alpha: 0.14291395530923953}
-        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.25442148745059967, theta_hi: 0.5280454754829407, alpha: 0.1335238259465103}
-        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.006555924890562892, theta_hi: 0.009974570944905281, alpha: 0.14967786828598695}
-        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029694876866415143, theta_hi: 0.0038688936037942767, alpha: 0.14845022763386523}
-        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.009495547506958246, theta_hi: 0.1618070900440216, alpha: 0.14530534127683203}
-        - {feature: 70, name: B4_std_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.21290022134780884, theta_hi: 0.22422534972429276, alpha: 0.15690352508628858}
-        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: 1, theta_lo: 0.0379119198769331, theta_hi: 0.03967464528977871, alpha: 0.15497498498297468}
-        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.02153110969811678, theta_hi: 0.02883176226168871, alpha: 0.14945224200216758}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.2161040306091309, alpha: 0.9791814142758064}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.003024401841685176, theta_hi: 0.006871378514915705, alpha: 0.8924532655872984}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 30.91237735748291, theta_hi: 60.001922607421875, alpha: 0.6392897974777488}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.04276655428111553, theta_hi: 0.06840424984693527, alpha: 0.4139051956713161}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.5422859489917755, theta_hi: 1.8402321934700012, alpha: 0.40651562761711735}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0009085396304726601, theta_hi: 0.003410877543501556, alpha: 0.40641651221399594}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.2007128670811653, theta_hi: 2.085668444633484, alpha: 0.36955362924228824}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: -1, theta_lo: 0.010876741260290146, theta_hi: 0.044183794409036636, alpha: 0.3618936187087177}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.006049427203834057, theta_hi: 0.011430954560637474, alpha: 0.37292735531742577}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.9819642901420593, theta_hi: 1.1912536025047302, alpha: 0.3472855996985727}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0559242367744446, theta_hi: 2.5569074153900146, alpha: 0.3593979436423977}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.05416666716337204, theta_hi: 0.10694444552063942, alpha: 0.29051681169469706}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: -1, theta_lo: 0.020893340930342674, theta_hi: 0.03259476646780968, alpha: 0.29364838328469645}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.002994164824485779, theta_hi: 0.0040240653324872255, alpha: 0.33900934448086817}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.3993769586086273, theta_hi: 0.7493784129619598, alpha: 0.2843345585024413}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.39333364367485046, theta_hi: 0.7872696220874786, alpha: 0.2620436057858152}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: -1, theta_lo: 0.07589274272322655, theta_hi: 0.11208756268024445, alpha: 0.2359499491794682}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -3.0445879929175135e-05, theta_hi: -8.856031286086363e-07, alpha: 0.23970069139711458}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004356168443337083, theta_hi: 0.009488490410149097, alpha: 0.28054524413235904}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.005899118725210428, alpha: 0.26396088269529927}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: 1, theta_lo: 0.0009250720904674381, theta_hi: 0.0014149901107884943, alpha: 0.24265225938005522}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 2.0995675325393677, alpha: 0.2397805073298123}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.011372384149581194, theta_hi: 0.023981371894478798, alpha: 0.24848683668304813}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.03079252690076828, theta_hi: 0.04932256229221821, alpha: 0.2582953005595145}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 20.654885292053223, theta_hi: 31.0069522857666, alpha: 0.2313378091755643}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9504757523536682, theta_hi: 0.9683617353439331, alpha: 0.20633677650327276}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 7.05021811882034e-05, theta_hi: 0.008017103187739849, alpha: 0.24002140911469963}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.10379765927791595, theta_hi: 0.1523548811674118, alpha: 0.19921769774687312}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.42760567367076874, theta_hi: 1.788962483406067, alpha: 0.20507176804776703}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0014910722384229302, theta_hi: 0.003410877543501556, alpha: 0.24823511129687004}
+        - {feature: 9, name: B3_mean_diff_cut_1.2, kind: interval, polarity: -1, theta_lo: 0.005189501913264394, theta_hi: 0.008688660804182291, alpha: 0.21930559493107096}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.8345794379711151, theta_hi: 1.225128710269928, alpha: 0.20388797237349618}
+        - {feature: 48, name: B3_mean_diff_cut_7.05, kind: interval, polarity: 1, theta_lo: 0.05943945795297623, theta_hi: 0.09322197362780571, alpha: 0.21377094875053676}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.4130423367023468, theta_hi: 1.4108867049217224, alpha: 0.1802574659917693}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 43.89523124694824, theta_hi: 76.97330856323242, alpha: 0.18281247403363238}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0733774900436401, theta_hi: 2.399827718734741, alpha: 0.20725360618190863}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: -6.038348374204361e-06, theta_hi: 0.015689526684582233, alpha: 0.1933812220523347}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.3557515740394592, theta_hi: 1.9407753348350525, alpha: 0.18495187764302243}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.6854073107242584, theta_hi: 1.2437782287597656, alpha: 0.18321957213049048}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1928459033370018, theta_hi: 0.43402227759361267, alpha: 0.21434560647690729}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: 1, theta_lo: 0.021103164181113243, theta_hi: 0.022856119088828564, alpha: 0.21529498425835336}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004034514306113124, theta_hi: 0.005077006295323372, alpha: 0.1845324487269566}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 18.806832313537598, theta_hi: 25.636606216430664, alpha: 0.21668552344628114}
+        - {feature: 22, name: B3_mean_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.01965645793825388, theta_hi: 0.03972954303026199, alpha: 0.1780064203019037}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: -1, theta_lo: 0.07136652246117592, theta_hi: 0.11360231041908264, alpha: 0.20041805467464413}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.018995150923728943, theta_hi: 0.030095788650214672, alpha: 0.17513638764190306}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.06755807995796204, theta_hi: 0.4283249080181122, alpha: 0.19962015715028555}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -0.7577838003635406, theta_hi: 16.579181671142578, alpha: 0.20608451516283854}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.007057697046548128, theta_hi: 0.01172478124499321, alpha: 0.19533698081519602}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: 1, theta_lo: 0.16199709475040436, theta_hi: 0.22575679421424866, alpha: 0.17989316340631678}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.995072603225708, theta_hi: 1.2437782287597656, alpha: 0.18912827272790866}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0021449627820402384, theta_hi: 0.005077006295323372, alpha: 0.23378065532918654}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.5091118514537811, theta_hi: 0.7554308176040649, alpha: 0.1853151441265744}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: 1, theta_lo: 0.2299177274107933, theta_hi: 0.4424077421426773, alpha: 0.16645983652122429}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 0.0004550271696643904, theta_hi: 0.003433484584093094, alpha: 0.16950435875906725}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.0034742626594379544, theta_hi: 0.02589154802262783, alpha: 0.17395888781231683}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9482592046260834, theta_hi: 0.964960366487503, alpha: 0.17840645512802156}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.02638888917863369, alpha: 0.17636291867924056}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.02124140877276659, theta_hi: 0.027963734231889248, alpha: 0.18509388125448428}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.0454239547252655, theta_hi: 0.068116195499897, alpha: 0.17478551244019183}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.009503745939582586, theta_hi: 0.022881679236888885, alpha: 0.18532951055895092}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.016353468410670757, alpha: 0.18507656345958076}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.150590419769287, theta_hi: 1.2437782287597656, alpha: 0.18603396356536006}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 1.954766571521759, theta_hi: 2.4876868724823, alpha: 0.19175507243213785}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0014721353654749691, theta_hi: 0.0052826558239758015, alpha: 0.1764807264578855}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 1.5117793679237366, alpha: 0.17500249494431547}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.011682911310344934, theta_hi: 0.038500091060996056, alpha: 0.1852993724408677}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: -8.856031286086363e-07, theta_hi: 9.089655941352248e-05, alpha: 0.16892498019553023}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: 1, theta_lo: 0.08014309033751488, theta_hi: 0.18640289455652237, alpha: 0.1915748439010239}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.1205750703811646, theta_hi: 3.1328660249710083, alpha: 0.16701367414453108}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.7756249904632568, theta_hi: 2.2050763368606567, alpha: 0.16397880413612578}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.01119205728173256, theta_hi: 0.023289197124540806, alpha: 0.15881256283994172}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0030323064420372248, theta_hi: 0.00520158396102488, alpha: 0.15646016382918318}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: -1, theta_lo: 0.9578884243965149, theta_hi: 0.9757005274295807, alpha: 0.19573569001124863}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.687742233276367, theta_hi: 38.050636291503906, alpha: 0.17415467011780847}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: 1, theta_lo: 3.663552403450012, theta_hi: 4.850581169128418, alpha: 0.18934570197440215}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.5914144217967987, theta_hi: 0.9589432179927826, alpha: 0.15318135493897558}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.026028616353869438, theta_hi: 0.06058333441615105, alpha: 0.16405744571429637}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.2296748086810112, theta_hi: 0.277056485414505, alpha: 0.17554436331295228}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: 1, theta_lo: 0.05581088550388813, theta_hi: 0.10814473778009415, alpha: 0.15530163994028182}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: -1, theta_lo: 0.4624999910593033, theta_hi: 0.5736111104488373, alpha: 0.16613282501259907}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.40393440425395966, theta_hi: 0.6869507730007172, alpha: 0.1540454142438609}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.17608457058668137, theta_hi: 0.2843429446220398, alpha: 0.17344715018819107}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.044922249391674995, theta_hi: 0.09557197242975235, alpha: 0.1567126829863408}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -0.7577838003635406, theta_hi: 16.579181671142578, alpha: 0.18295419007208447}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.32932302355766296, theta_hi: 0.4966370314359665, alpha: 0.17588693614709575}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0035345418145880103, theta_hi: 0.004257277585566044, alpha: 0.15601093975283895}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: 1, theta_lo: 0.001619883521925658, theta_hi: 0.002415152150206268, alpha: 0.16394382458059042}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.046498954296112, theta_hi: 1.2437782287597656, alpha: 0.14977672848859488}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.011372384149581194, theta_hi: 0.02933367993682623, alpha: 0.1623789439242335}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.008683596272021532, alpha: 0.14104061338414237}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.014428024645894766, theta_hi: 0.023351016454398632, alpha: 0.17673612334843186}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.001492443319875747, theta_hi: 0.003410877543501556, alpha: 0.1577908925168604}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.0347222238779068, theta_hi: 0.10138889029622078, alpha: 0.16684502876683488}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: -1, theta_lo: 0.00861068582162261, theta_hi: 0.03801552392542362, alpha: 0.1645842018135598}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.012759075500071049, theta_hi: 0.030075175687670708, alpha: 0.1540596850227538}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.010188134387135506, theta_hi: 0.012135802302509546, alpha: 0.15911997123566066}
+        - {feature: 85, name: B4_std_diff_cut_5.1, kind: interval, polarity: 1, theta_lo: 0.1281992867588997, theta_hi: 0.37805241346359253, alpha: 0.14909764059829367}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: -1, theta_lo: 0.01071113022044301, theta_hi: 0.023128836415708065, alpha: 0.16100266924272827}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.012444155290722847, theta_hi: 0.06629519537091255, alpha: 0.15684895535714558}
+        - {feature: 73, name: B4_std_diff_cut_3.3, kind: interval, polarity: -1, theta_lo: 0.1633940190076828, theta_hi: 0.20107144117355347, alpha: 0.1620199925665356}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0030146591598168015, theta_hi: 0.010158475488424301, alpha: 0.14431725648859503}
+        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 26.59799575805664, alpha: 0.15316269407597316}
+        - {feature: 186, name: P5_fourier_n+10, kind: interval, polarity: 1, theta_lo: 0.012549067381769419, theta_hi: 0.05706752650439739, alpha: 0.15161481757538195}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.026654232293367386, theta_hi: 0.1167372576892376, alpha: 0.14317408289649136}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.1527535915374756, theta_hi: 1.9651737213134766, alpha: 0.15240027585015398}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.036505989730358124, theta_hi: 0.050581587478518486, alpha: 0.15550064562192578}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.009405573830008507, theta_hi: 0.019012083299458027, alpha: 0.16693027027581148}
+        - {feature: 170, name: P5_fourier_n+2, kind: interval, polarity: -1, theta_lo: 0.020827770233154297, theta_hi: 0.1232793964445591, alpha: 0.1389771020077212}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.23312930017709732, theta_hi: 0.2675502598285675, alpha: 0.14751989491996634}
+        - {feature: 202, name: P9_norm_compactness, kind: interval, polarity: -1, theta_lo: 0.10202909633517265, theta_hi: 0.5826251208782196, alpha: 0.1609997578330995}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.08698852732777596, theta_hi: 0.4827388525009155, alpha: 0.1605444724775606}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.02247048355638981, theta_hi: 0.11079374700784683, alpha: 0.1663226550417096}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.47996555268764496, theta_hi: 2.6267205476760864, alpha: 0.15033718165521875}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 3.990564703941345, theta_hi: 5.9348039627075195, alpha: 0.1594667590843924}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.08194444701075554, alpha: 0.1549639824315996}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.09729057550430298, theta_hi: 0.13160716742277145, alpha: 0.15025579724655821}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: 1, theta_lo: 0.21888116002082825, theta_hi: 1.300633728504181, alpha: 0.16018974259353583}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 1.3466495275497437, theta_hi: 1.608761489391327, alpha: 0.16515356058889916}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -6.71478956064675e-05, theta_hi: 0.0002260565379401669, alpha: 0.16664397749072013}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.13975948840379715, theta_hi: 0.23958605527877808, alpha: 0.15451575303872866}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 0.08933041244745255, theta_hi: 0.28276118636131287, alpha: 0.1643193460416628}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.03899937868118286, theta_hi: 0.0416239108890295, alpha: 0.16668840417024824}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.687742233276367, theta_hi: 39.679439544677734, alpha: 0.16202034776344146}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.009608602616935968, theta_hi: 0.14717606455087662, alpha: 0.15155896808755376}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.501094698905945, theta_hi: 2.7241320610046387, alpha: 0.15459868850502612}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 2.1757986545562744, theta_hi: 2.930481195449829, alpha: 0.14073430667490147}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: -1, theta_lo: 0.018423711881041527, theta_hi: 0.02494317013770342, alpha: 0.14676308089905513}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.42653508484363556, theta_hi: 0.8345794379711151, alpha: 0.14443645671080732}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.2229694202542305, theta_hi: 0.7038888931274414, alpha: 0.16406615944176028}
+        - {feature: 11, name: B3_mean_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.007580052828416228, theta_hi: 0.009947005193680525, alpha: 0.1573542717602182}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: -1, theta_lo: 0.43646053969860077, theta_hi: 0.5914144217967987, alpha: 0.16447154928979943}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.43357178568840027, theta_hi: 1.605754017829895, alpha: 0.13870388537386172}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.1745499223470688, theta_hi: 0.48154735565185547, alpha: 0.16344299886837338}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.011964235920459032, theta_hi: 0.021195041947066784, alpha: 0.15132673321155415}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: 1, theta_lo: 0.2181418165564537, theta_hi: 0.362672820687294, alpha: 0.15995112333392816}
+        - {feature: 15, name: B3_mean_diff_cut_2.1, kind: interval, polarity: -1, theta_lo: 0.020091461017727852, theta_hi: 0.027134441770613194, alpha: 0.156055069390241}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: 1, theta_lo: 0.019012083299458027, theta_hi: 0.02097093965858221, alpha: 0.13668671537565233}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 3.6182674169540405, theta_hi: 3.990564703941345, alpha: 0.15588903837287815}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.034362200647592545, theta_hi: 0.04679840803146362, alpha: 0.14985348449873243}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.951394647359848, theta_hi: 1.2437782287597656, alpha: 0.16450002276327272}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0011011704336851835, theta_hi: 0.003410877543501556, alpha: 0.17079401921848927}
+        - {feature: 72, name: B4_std_diff_cut_3.15, kind: interval, polarity: -1, theta_lo: 0.14927954226732254, theta_hi: 0.17417992651462555, alpha: 0.1525985270175114}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.07402250170707703, theta_hi: 0.1138014979660511, alpha: 0.14991147900057863}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.020982632413506508, theta_hi: 0.03143857792019844, alpha: 0.1439094668036945}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.68703842163086, theta_hi: 20.503304481506348, alpha: 0.1443123294576598}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.005899118725210428, alpha: 0.15168039690157775}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008638129103928804, theta_hi: 0.015905603766441345, alpha: 0.15900598975637983}
+        - {feature: 28, name: B3_mean_diff_cut_4.05, kind: interval, polarity: -1, theta_lo: 0.05142233520746231, theta_hi: 0.06422315537929535, alpha: 0.14448755995776233}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: 1, theta_lo: 0.10375889390707016, theta_hi: 0.19489914178848267, alpha: 0.1523114563542149}
+        - {feature: 75, name: B4_std_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.2296748086810112, theta_hi: 0.277056485414505, alpha: 0.14224802490450775}
+        - {feature: 62, name: B4_std_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.018040955998003483, theta_hi: 0.07704033702611923, alpha: 0.14065641727486147}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.009130877442657948, theta_hi: 0.019606842659413815, alpha: 0.13647909082839518}
+        - {feature: 61, name: B4_std_diff_cut_1.5, kind: interval, polarity: 1, theta_lo: 0.021634841337800026, theta_hi: 0.05574909411370754, alpha: 0.14876084144503524}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.013645522762089968, theta_hi: 0.05868791230022907, alpha: 0.15604278116197842}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.008683596272021532, alpha: 0.13161827995361125}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.018995150923728943, theta_hi: 0.03211543709039688, alpha: 0.1568614296924038}
+        - {feature: 102, name: B5_mean_length, kind: interval, polarity: 1, theta_lo: 1.7756249904632568, theta_hi: 2.6926920413970947, alpha: 0.15282064373564844}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 1.497882604598999, theta_hi: 1.954766571521759, alpha: 0.13151352880888953}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.6986111104488373, theta_hi: 0.8041666746139526, alpha: 0.13879514982381477}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.5161421895027161, theta_hi: 0.5925779342651367, alpha: 0.15154269732564912}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0559242367744446, theta_hi: 2.1205750703811646, alpha: 0.14599880801925905}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: -1, theta_lo: -5.463625257107196e-06, theta_hi: -8.856031286086363e-07, alpha: 0.15356665539194395}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: 1, theta_lo: 0.038500091060996056, theta_hi: 0.05456453375518322, alpha: 0.15987232777639412}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.009764090646058321, theta_hi: 0.07183879986405373, alpha: 0.15702953728226587}
+        - {feature: 45, name: B3_mean_diff_cut_6.6, kind: interval, polarity: -1, theta_lo: 0.10430971160531044, theta_hi: 0.16714998334646225, alpha: 0.14246417738917727}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.41971786320209503, theta_hi: 0.6081209778785706, alpha: 0.15274668510389186}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.002456920105032623, theta_hi: 0.005077006295323372, alpha: 0.14050185669683682}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.046498954296112, theta_hi: 1.2437782287597656, alpha: 0.15580929189962953}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: 1, theta_lo: 0.05690957233309746, theta_hi: 0.09296240657567978, alpha: 0.14154482372310512}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -0.0054637352004647255, theta_hi: -1.7060305594895908e-06, alpha: 0.15625311188134683}
+        - {feature: 17, name: B3_mean_diff_cut_2.4, kind: interval, polarity: 1, theta_lo: 0.022543936036527157, theta_hi: 0.02959817834198475, alpha: 0.13472825716476394}
+        - {feature: 14, name: B3_mean_diff_cut_1.95, kind: interval, polarity: -1, theta_lo: 0.016543887555599213, theta_hi: 0.02259569615125656, alpha: 0.13557440163131268}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.027029387652873993, theta_hi: 0.05581088550388813, alpha: 0.13871888632849982}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.42653508484363556, theta_hi: 1.4617722034454346, alpha: 0.14710093143500907}
+        - {feature: 198, name: P8_hu4, kind: interval, polarity: -1, theta_lo: 1.442262509954162e-05, theta_hi: 0.002036517020314932, alpha: 0.1374486740203787}
+        - {feature: 82, name: B4_std_diff_cut_4.65, kind: interval, polarity: 1, theta_lo: 0.1083400659263134, theta_hi: 0.2997237741947174, alpha: 0.14493184189554073}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.40393440425395966, theta_hi: 0.7872696220874786, alpha: 0.14946240582897685}
+        - {feature: 42, name: B3_mean_diff_cut_6.15, kind: interval, polarity: -1, theta_lo: 0.07030535489320755, theta_hi: 0.15458285808563232, alpha: 0.15554680998026219}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.08101477473974228, theta_hi: 0.10502887889742851, alpha: 0.15548125938455526}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.3465642184019089, theta_hi: 0.7493784129619598, alpha: 0.13961430776704192}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.331300750374794, theta_hi: 0.5684344172477722, alpha: 0.1460098199447896}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.522000789642334, theta_hi: 3.1328660249710083, alpha: 0.13547570567205183}
+        - {feature: 188, name: P5_fourier_n+11, kind: interval, polarity: -1, theta_lo: 0.0011810102150775492, theta_hi: 0.014847401529550552, alpha: 0.13862771533492516}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0030146591598168015, theta_hi: 0.014428940135985613, alpha: 0.1365366313097169}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.008138421922922134, theta_hi: 0.00947831803932786, alpha: 0.13318981079141418}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.03096688073128462, theta_hi: 0.15105967223644257, alpha: 0.13889854355484157}
+        - {feature: 205, name: P12_circularity, kind: interval, polarity: -1, theta_lo: 114.09477233886719, theta_hi: 244.63399505615234, alpha: 0.1422495596147455}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.012759075500071049, theta_hi: 0.07818470895290375, alpha: 0.15569908154554488}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: -0.5683770775794983, theta_hi: 0.23765039443969727, alpha: 0.1502014632254439}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: 1, theta_lo: 0.03458760306239128, theta_hi: 0.06339335441589355, alpha: 0.13020341027329693}
+        - {feature: 212, name: S_compactness, kind: threshold, polarity: 1, theta: 34.29853057861328, alpha: 0.15061362769791709}
+        - {feature: 213, name: S_max_side_length, kind: interval, polarity: -1, theta_lo: 1.9694702625274658, theta_hi: 3.827742576599121, alpha: 0.1420116962847962}
+        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: interval, polarity: -1, theta_lo: 0.02916666679084301, theta_hi: 0.0486111119389534, alpha: 0.13109853235787072}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: 1, theta_lo: 0.016965935938060284, theta_hi: 0.039690254256129265, alpha: 0.15129859739005388}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.008601452689617872, theta_hi: 0.013779447879642248, alpha: 0.12584606032403606}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.06566598266363144, theta_hi: 0.13589774072170258, alpha: 0.1409731615909242}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: 1, theta_lo: 0.019282772205770016, theta_hi: 0.19044184684753418, alpha: 0.15337328257868565}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.00857196794822812, theta_hi: 0.01731201633810997, alpha: 0.14381035421004576}
+        - {feature: 25, name: B3_mean_diff_cut_3.6, kind: interval, polarity: -1, theta_lo: 0.047466153278946877, theta_hi: 0.05764889158308506, alpha: 0.14336998323492683}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.9842631220817566, theta_hi: 2.501094698905945, alpha: 0.14043771041273706}
+        - {feature: 114, name: B7_gaps_per_beam_thr_1.65, kind: interval, polarity: 1, theta_lo: 0.015277778264135122, theta_hi: 0.0347222238779068, alpha: 0.12652202629375042}
+        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.22869446128606796, theta_hi: 0.31358152627944946, alpha: 0.14644533175848315}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: 1, theta_lo: 0.1604340746998787, theta_hi: 0.1911909207701683, alpha: 0.14978635132978074}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: -1, theta_lo: 0.0571142453700304, theta_hi: 0.11080793291330338, alpha: 0.14899620378975625}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.016353468410670757, alpha: 0.14195474223402757}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0038479939103126526, theta_hi: 0.005077006295323372, alpha: 0.14741018599756842}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.11869160085916519, theta_hi: 0.2843429446220398, alpha: 0.16433219053813025}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0027660548221319914, theta_hi: 0.0030962532619014382, alpha: 0.15439030083536742}
+        - {feature: 183, name: P5_fourier_n-8, kind: interval, polarity: 1, theta_lo: 0.022516394965350628, theta_hi: 0.02904131356626749, alpha: 0.14335629018113724}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.04890522360801697, theta_hi: 0.05142561346292496, alpha: 0.14347861691751823}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.1928459033370018, theta_hi: 1.2437782287597656, alpha: 0.1467991493811251}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.17546606063842773, theta_hi: 0.1871461421251297, alpha: 0.14829272345501032}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.02638888917863369, alpha: 0.13499667665390008}
+        - {feature: 166, name: P2b_area_over_perimeter, kind: interval, polarity: -1, theta_lo: 0.6616383790969849, theta_hi: 0.6982692778110504, alpha: 0.14724893372523942}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.011372384149581194, theta_hi: 0.023981371894478798, alpha: 0.14284256969388473}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.4130423367023468, theta_hi: 2.1709882020950317, alpha: 0.1337522034995599}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0733774900436401, theta_hi: 1.788962483406067, alpha: 0.14870091737452545}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.022631239145994186, theta_hi: 0.024567228741943836, alpha: 0.15294721550163512}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.082042694091797, theta_hi: 20.654885292053223, alpha: 0.14230695230513346}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004256144165992737, theta_hi: 0.005113922758027911, alpha: 0.1427725868542846}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0035345418145880103, theta_hi: 0.006871378514915705, alpha: 0.15235998462397018}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.0347222238779068, theta_hi: 0.07361111417412758, alpha: 0.14577053921673266}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 2.781789541244507, theta_hi: 3.9703774452209473, alpha: 0.13784613635483164}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.4142361879348755, theta_hi: 0.7493784129619598, alpha: 0.1510018400567436}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.09557197242975235, theta_hi: 0.22769005596637726, alpha: 0.1478036550187045}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.16481120884418488, theta_hi: 0.2843429446220398, alpha: 0.1397125597238578}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.4355187714099884, theta_hi: 0.674985259771347, alpha: 0.1424324960022343}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: 1, theta_lo: 1.5941935181617737, theta_hi: 2.5610121488571167, alpha: 0.1429142132033794}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.23422729223966599, theta_hi: 0.4121479243040085, alpha: 0.12855103580544172}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: -8.856031286086363e-07, theta_hi: 9.089655941352248e-05, alpha: 0.1186660597840901}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: -1, theta_lo: 0.03287036344408989, theta_hi: 0.061296794563531876, alpha: 0.13198818387145522}
+        - {feature: 181, name: P5_fourier_n-7, kind: interval, polarity: 1, theta_lo: 0.02462469693273306, theta_hi: 0.04658067785203457, alpha: 0.12482262017759536}
+        - {feature: 10, name: B3_mean_diff_cut_1.35, kind: interval, polarity: -1, theta_lo: 0.0077070065308362246, theta_hi: 0.010188134387135506, alpha: 0.12524520027817185}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.009503745939582586, theta_hi: 0.030530456453561783, alpha: 0.13230126504444556}
+        - {feature: 31, name: B3_mean_diff_cut_4.5, kind: interval, polarity: -1, theta_lo: 0.04324369132518768, theta_hi: 0.09763282537460327, alpha: 0.1428355054450367}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: 1, theta_lo: 0.2544396370649338, theta_hi: 0.46186909079551697, alpha: 0.14125015575363925}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.082042694091797, theta_hi: 32.48751640319824, alpha: 0.1315637971096156}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 29.00387668609619, theta_hi: 42.7005615234375, alpha: 0.12736526617269564}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.006131296511739492, theta_hi: 0.02624490298330784, alpha: 0.129430960892189}
+        - {feature: 42, name: B3_mean_diff_cut_6.15, kind: interval, polarity: -1, theta_lo: 0.0713840015232563, theta_hi: 0.21551187336444855, alpha: 0.13171774204978984}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.7331345081329346, theta_hi: 1.9166536331176758, alpha: 0.14834429188642598}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: -1, theta_lo: 0.0037119844928383827, theta_hi: 0.04019150324165821, alpha: 0.13675634271207507}
+        - {feature: 38, name: B3_mean_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.06027841195464134, theta_hi: 0.11321553587913513, alpha: 0.12886581801727728}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.47996555268764496, theta_hi: 2.1205750703811646, alpha: 0.14627135313231826}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0030146591598168015, theta_hi: 0.004637305857613683, alpha: 0.14696791386717314}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.026294220238924026, theta_hi: 0.04948344826698303, alpha: 0.13889906288011597}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.03745131753385067, theta_hi: 0.04899719916284084, alpha: 0.14656806369498718}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: 1, theta_lo: 1.9842631220817566, theta_hi: 2.3075450658798218, alpha: 0.13150734504774897}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.24504747986793518, theta_hi: 0.3382599651813507, alpha: 0.1397254438442524}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.4590054154396057, theta_hi: 0.7172727584838867, alpha: 0.13811157371356403}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.1353636309504509, theta_hi: 0.21734359115362167, alpha: 0.1328686979576885}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 14.68703842163086, theta_hi: 46.10226249694824, alpha: 0.12357140526156564}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -0.00042886968003585935, theta_hi: 6.835797103121877e-05, alpha: 0.14962557926187192}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 1.4720234870910645, theta_hi: 6.316852807998657, alpha: 0.127374858710854}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: -1, theta_lo: 0.1745499223470688, theta_hi: 0.6955586373806, alpha: 0.1485734843879756}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: -1, theta_lo: 1.5269543528556824, theta_hi: 1.6777129173278809, alpha: 0.13601679184171156}
+        - {feature: 106, name: B7_gaps_per_beam_thr_0.45, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.02638888917863369, alpha: 0.12751558773227098}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: -1, theta_lo: -0.0002488521713530645, theta_hi: -6.592334830202162e-05, alpha: 0.13445509453822302}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.008909591007977724, theta_hi: 0.02084745466709137, alpha: 0.14325920283202345}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.4239506721496582, theta_hi: 1.530855119228363, alpha: 0.14755933660726145}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.1527535915374756, theta_hi: 1.464619219303131, alpha: 0.1306803244970396}
+        - {feature: 89, name: B4_std_diff_cut_5.7, kind: interval, polarity: -1, theta_lo: 0.360046848654747, theta_hi: 0.3789698928594589, alpha: 0.12726999909502815}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0019353960524313152, theta_hi: 0.005077006295323372, alpha: 0.14827238684476687}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 1.0969509482383728, theta_hi: 1.2437782287597656, alpha: 0.1359675588188456}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.1008128672838211, theta_hi: 0.16756749153137207, alpha: 0.14295862144924903}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.005771914264187217, alpha: 0.12890541621976775}
+        - {feature: 154, name: B8_fraction_beams_on_lines, kind: interval, polarity: 1, theta_lo: 0.7263889014720917, theta_hi: 0.7791666686534882, alpha: 0.1440428220819922}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.018995150923728943, theta_hi: 0.021195041947066784, alpha: 0.13157201513190483}
+        - {feature: 58, name: B4_std_diff_cut_1.05, kind: interval, polarity: 1, theta_lo: 0.010686913039535284, theta_hi: 0.03117176704108715, alpha: 0.12822172837594392}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004554104758426547, theta_hi: 0.006035614525899291, alpha: 0.1220307129370567}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.002456920105032623, theta_hi: 0.005077006295323372, alpha: 0.12332852442436922}
+        - {feature: 24, name: B3_mean_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.0440510343760252, theta_hi: 0.07179248332977295, alpha: 0.12647710358895872}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004855741281062365, theta_hi: 0.016625000163912773, alpha: 0.13108987330003138}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: 1, theta_lo: 2.1193865537643433, theta_hi: 6.316852807998657, alpha: 0.14159641217450225}
+        - {feature: 189, name: P5_fourier_n-11, kind: interval, polarity: -1, theta_lo: 0.008124737534672022, theta_hi: 0.029211509972810745, alpha: 0.14074631738087387}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 0.47996555268764496, theta_hi: 2.6267205476760864, alpha: 0.13495125501996325}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.05694444477558136, theta_hi: 0.1041666679084301, alpha: 0.14310557064060675}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.082042694091797, theta_hi: 25.636606216430664, alpha: 0.13385526528372402}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 0.6021385788917542, theta_hi: 1.0559242367744446, alpha: 0.13744171400681782}
+        - {feature: 19, name: B3_mean_diff_cut_2.7, kind: interval, polarity: 1, theta_lo: 0.031263669952750206, theta_hi: 0.033915771171450615, alpha: 0.14803748207091538}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.10814473778009415, theta_hi: 0.22629186511039734, alpha: 0.14770697713636702}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.027570043690502644, theta_hi: 0.06884616240859032, alpha: 0.14790033595332625}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: threshold, polarity: 1, theta: 2.210102677345276, alpha: 0.13842453932904825}
+        - {feature: 182, name: P5_fourier_n+8, kind: interval, polarity: 1, theta_lo: 0.009277082048356533, theta_hi: 0.02531025093048811, alpha: 0.13857306641396722}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.009491899982094765, theta_hi: 0.017323716543614864, alpha: 0.1316958661825252}
+        - {feature: 103, name: B6_std_length, kind: interval, polarity: 1, theta_lo: 1.954766571521759, theta_hi: 2.3989553451538086, alpha: 0.13421777942454005}
+        - {feature: 167, name: P3_mean_centroid_dist, kind: interval, polarity: -1, theta_lo: 2.6154401302337646, theta_hi: 2.77375864982605, alpha: 0.1363895103974971}
+        - {feature: 164, name: P1_area, kind: interval, polarity: 1, theta_lo: 16.196008682250977, theta_hi: 20.503304481506348, alpha: 0.14218661078571307}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.01770712248980999, theta_hi: 0.023989892564713955, alpha: 0.14146135631954165}
+        - {feature: 195, name: P8_hu1, kind: interval, polarity: -1, theta_lo: 0.273168683052063, theta_hi: 1.5598976612091064, alpha: 0.14711506214191672}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.2119615077972412, theta_hi: 0.2675502598285675, alpha: 0.12787070621164542}
+        - {feature: 204, name: P11_form_factor_area_over_circumcircle, kind: interval, polarity: 1, theta_lo: 0.11784184351563454, theta_hi: 0.22769005596637726, alpha: 0.15625054413283107}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.19284937530755997, theta_hi: 0.20686890184879303, alpha: 0.14683410006133055}
+        - {feature: 196, name: P8_hu2, kind: interval, polarity: 1, theta_lo: 0.05509774573147297, theta_hi: 0.1167372576892376, alpha: 0.1504658390253609}
+        - {feature: 159, name: B13_mean_norm_length, kind: interval, polarity: -1, theta_lo: 0.2404092773795128, theta_hi: 0.2866653949022293, alpha: 0.13251593316611962}
+        - {feature: 207, name: P14_mean_norm_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.5000226497650146, theta_hi: 0.8023631274700165, alpha: 0.12807606347318226}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.1160108782351017, theta_hi: 0.18581977486610413, alpha: 0.13258768491130174}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.5436971187591553, theta_hi: 0.967554360628128, alpha: 0.12347261471038655}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: -1, theta_lo: 2.1205750703811646, theta_hi: 3.1328660249710083, alpha: 0.13061685451725236}
+        - {feature: 157, name: B11_mean_ratio, kind: interval, polarity: 1, theta_lo: 0.964960366487503, theta_hi: 0.972731202840805, alpha: 0.1404090168172008}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.020982632413506508, theta_hi: 0.031124467961490154, alpha: 0.12642708383450268}
+        - {feature: 6, name: B3_mean_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.0021842375863343477, theta_hi: 0.005077006295323372, alpha: 0.14176395808123768}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.9867012202739716, theta_hi: 1.2437782287597656, alpha: 0.13400303110436}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.020080141723155975, theta_hi: 0.06982728093862534, alpha: 0.12576039004845818}
+        - {feature: 54, name: B4_std_diff_cut_0.45, kind: interval, polarity: -1, theta_lo: 0.0013980934163555503, theta_hi: 0.0024812156334519386, alpha: 0.14608314088992003}
+        - {feature: 98, name: B4_std_diff_cut_7.05, kind: interval, polarity: 1, theta_lo: 0.26503877341747284, theta_hi: 0.3646232485771179, alpha: 0.1443011033390988}
+        - {feature: 107, name: B7_gaps_per_beam_thr_0.6, kind: interval, polarity: -1, theta_lo: 0.0347222238779068, theta_hi: 0.05138888955116272, alpha: 0.1409433236581064}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.3872869461774826, theta_hi: 0.6313334703445435, alpha: 0.12490942341775285}
+        - {feature: 208, name: P15_std_norm_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.18020127713680267, theta_hi: 0.2843429446220398, alpha: 0.14411039924777022}
+        - {feature: 162, name: B16_kurtosis, kind: interval, polarity: -1, theta_lo: 0.08933041244745255, theta_hi: 16.579181671142578, alpha: 0.12823946871663652}
+        - {feature: 206, name: P13_norm_circularity, kind: interval, polarity: -1, theta_lo: 0.1741086170077324, theta_hi: 0.23558910191059113, alpha: 0.12607321973131957}
+        - {feature: 173, name: P5_fourier_n-3, kind: interval, polarity: 1, theta_lo: 0.03311101347208023, theta_hi: 0.06629519537091255, alpha: 0.13580851131285065}
+        - {feature: 74, name: B4_std_diff_cut_3.45, kind: interval, polarity: -1, theta_lo: 0.22773881256580353, theta_hi: 0.24211539328098297, alpha: 0.1532994942732882}
+        - {feature: 51, name: B3_mean_diff_cut_7.5, kind: interval, polarity: 1, theta_lo: 0.05682665854692459, theta_hi: 0.07030215486884117, alpha: 0.15277993631424538}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0030146591598168015, theta_hi: 0.004143230617046356, alpha: 0.14864322025370383}
+        - {feature: 210, name: S_eccentricity, kind: interval, polarity: -1, theta_lo: 0.34494830667972565, theta_hi: 0.7687182128429413, alpha: 0.120094048416536}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.687742233276367, theta_hi: 32.48751640319824, alpha: 0.13041100115227022}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.01805555634200573, theta_hi: 0.08194444701075554, alpha: 0.12437942609829183}
+        - {feature: 174, name: P5_fourier_n+4, kind: interval, polarity: -1, theta_lo: 0.009608602616935968, theta_hi: 0.10479549318552017, alpha: 0.13916015204615184}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: -1, theta_lo: 26.7783260345459, theta_hi: 29.00387668609619, alpha: 0.14253004747056774}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.011964235920459032, theta_hi: 0.03211543709039688, alpha: 0.1497743413028764}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.9819642901420593, theta_hi: 1.1912536025047302, alpha: 0.15594432420886858}
+        - {feature: 169, name: P5_fourier_n-1, kind: interval, polarity: 1, theta_lo: 0.3985427916049957, theta_hi: 0.6134869456291199, alpha: 0.125868162404084}
+        - {feature: 100, name: B4_std_diff_cut_7.35, kind: interval, polarity: -1, theta_lo: 0.44350017607212067, theta_hi: 0.6361103653907776, alpha: 0.12481349384890297}
+        - {feature: 88, name: B4_std_diff_cut_5.55, kind: interval, polarity: 1, theta_lo: 0.3698708862066269, theta_hi: 0.4532722383737564, alpha: 0.1420649221074837}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 1.3466495275497437, theta_hi: 1.608761489391327, alpha: 0.14343502924732912}
+        - {feature: 203, name: P10_norm_eccentricity, kind: interval, polarity: 1, theta_lo: 0.8208055794239044, theta_hi: 0.967554360628128, alpha: 0.1261082318193349}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: -1, theta_lo: 0.010734335985034704, theta_hi: 0.01261204993352294, alpha: 0.12999187052071037}
+        - {feature: 13, name: B3_mean_diff_cut_1.8, kind: interval, polarity: -1, theta_lo: 0.00857196794822812, theta_hi: 0.02084745466709137, alpha: 0.14315144299368013}
+        - {feature: 96, name: B4_std_diff_cut_6.75, kind: interval, polarity: -1, theta_lo: 0.45532365143299103, theta_hi: 0.47512297332286835, alpha: 0.14585458939037757}
+        - {feature: 171, name: P5_fourier_n-2, kind: interval, polarity: 1, theta_lo: 0.23422729223966599, theta_hi: 0.281855046749115, alpha: 0.14156780422910498}
+        - {feature: 185, name: P5_fourier_n-9, kind: interval, polarity: -1, theta_lo: 0.022253725677728653, theta_hi: 0.025838125497102737, alpha: 0.12496179159244482}
+        - {feature: 176, name: P5_fourier_n+5, kind: interval, polarity: 1, theta_lo: 0.05628267861902714, theta_hi: 0.07385596260428429, alpha: 0.13992954670307384}
+        - {feature: 178, name: P5_fourier_n+6, kind: interval, polarity: -1, theta_lo: 0.011742268223315477, theta_hi: 0.023638708516955376, alpha: 0.12838176974523002}
+        - {feature: 200, name: P8_hu6, kind: interval, polarity: 1, theta_lo: -8.544427328160964e-05, theta_hi: 0.00028258110978640616, alpha: 0.13833345477519587}
+        - {feature: 201, name: P8_hu7, kind: interval, polarity: -1, theta_lo: -6.0749387557734735e-05, theta_hi: 6.148294176000491e-07, alpha: 0.12479544956943826}
+        - {feature: 158, name: B12_std_ratio, kind: interval, polarity: 1, theta_lo: 0.05296317674219608, theta_hi: 0.08886273577809334, alpha: 0.12932680777477965}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.042964981868863106, theta_hi: 0.05564972385764122, alpha: 0.15067393488433972}
+        - {feature: 36, name: B3_mean_diff_cut_5.25, kind: interval, polarity: 1, theta_lo: 0.059133633971214294, theta_hi: 0.06960029900074005, alpha: 0.13038725313801688}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.01770712248980999, theta_hi: 0.034362200647592545, alpha: 0.1306121869112249}
+        - {feature: 194, name: P7_ellipse_minor_semi_axis, kind: interval, polarity: 1, theta_lo: 1.1527535915374756, theta_hi: 1.7213818430900574, alpha: 0.11687202682202524}
+        - {feature: 175, name: P5_fourier_n-4, kind: interval, polarity: -1, theta_lo: 0.06592012941837311, theta_hi: 0.10459048300981522, alpha: 0.1150845132053641}
+        - {feature: 7, name: B3_mean_diff_cut_0.9, kind: interval, polarity: -1, theta_lo: 0.0031950240954756737, theta_hi: 0.006871378514915705, alpha: 0.12811225034522833}
+        - {feature: 179, name: P5_fourier_n-6, kind: interval, polarity: -1, theta_lo: 0.0682506114244461, theta_hi: 0.08538300916552544, alpha: 0.15333491801120708}
+        - {feature: 59, name: B4_std_diff_cut_1.2, kind: interval, polarity: 1, theta_lo: 0.03899937868118286, theta_hi: 0.0416239108890295, alpha: 0.13028140412638056}
+        - {feature: 8, name: B3_mean_diff_cut_1.05, kind: interval, polarity: -1, theta_lo: 0.004549970384687185, theta_hi: 0.005113922758027911, alpha: 0.1436017397789624}
+        - {feature: 120, name: B7_gaps_per_beam_thr_2.55, kind: interval, polarity: -1, theta_lo: 0.006944444729015231, theta_hi: 0.04583333432674408, alpha: 0.12215142944278187}
+        - {feature: 1, name: B2_std_diff, kind: interval, polarity: 1, theta_lo: 0.40393440425395966, theta_hi: 0.9404335916042328, alpha: 0.14875467380601087}
+        - {feature: 199, name: P8_hu5, kind: interval, polarity: 1, theta_lo: -8.856031286086363e-07, theta_hi: 7.03155055816751e-05, alpha: 0.12581810385882486}
+        - {feature: 160, name: B14_std_norm_length, kind: interval, polarity: -1, theta_lo: 0.23256590217351913, theta_hi: 0.2675502598285675, alpha: 0.12718727666754337}
+        - {feature: 12, name: B3_mean_diff_cut_1.65, kind: interval, polarity: -1, theta_lo: 0.011474869213998318, theta_hi: 0.01878476981073618, alpha: 0.12962405971723026}
+        - {feature: 177, name: P5_fourier_n-5, kind: interval, polarity: -1, theta_lo: 0.02889239229261875, theta_hi: 0.042661236599087715, alpha: 0.1331149375687271}
+        - {feature: 108, name: B7_gaps_per_beam_thr_0.75, kind: interval, polarity: 1, theta_lo: 0.015277778264135122, theta_hi: 0.02916666679084301, alpha: 0.14618812492799907}
+        - {feature: 184, name: P5_fourier_n+9, kind: interval, polarity: 1, theta_lo: 0.02624490298330784, theta_hi: 0.05868791230022907, alpha: 0.12663279285724938}
+        - {feature: 27, name: B3_mean_diff_cut_3.9, kind: interval, polarity: -1, theta_lo: 0.04890522360801697, theta_hi: 0.068116195499897, alpha: 0.13398971189907405}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.011964235920459032, theta_hi: 0.02115416992455721, alpha: 0.1327815877568851}
+        - {feature: 60, name: B4_std_diff_cut_1.35, kind: interval, polarity: 1, theta_lo: 0.016626723110675812, theta_hi: 0.05415392108261585, alpha: 0.1349240139545297}
+        - {feature: 69, name: B4_std_diff_cut_2.7, kind: interval, polarity: -1, theta_lo: 0.13768921047449112, theta_hi: 0.1604340746998787, alpha: 0.14026671941323132}
+        - {feature: 32, name: B3_mean_diff_cut_4.65, kind: interval, polarity: 1, theta_lo: 0.05964589677751064, theta_hi: 0.07136652246117592, alpha: 0.16229984647733062}
+        - {feature: 29, name: B3_mean_diff_cut_4.2, kind: interval, polarity: -1, theta_lo: 0.05022515170276165, theta_hi: 0.06576762720942497, alpha: 0.11860014164131609}
+        - {feature: 20, name: B3_mean_diff_cut_2.85, kind: interval, polarity: -1, theta_lo: 0.03719152882695198, theta_hi: 0.05130351521074772, alpha: 0.11130185427247043}
+        - {feature: 187, name: P5_fourier_n-10, kind: interval, polarity: 1, theta_lo: 0.010896925814449787, theta_hi: 0.013599397148936987, alpha: 0.14781285083974793}
+        - {feature: 191, name: P5_fourier_n-12, kind: interval, polarity: 1, theta_lo: 0.00666846870444715, theta_hi: 0.06982728093862534, alpha: 0.15060009726924634}
+        - {feature: 104, name: B7_gaps_per_beam_thr_0.15, kind: interval, polarity: 1, theta_lo: 0.04305555671453476, theta_hi: 0.07361111417412758, alpha: 0.12417753988616989}
+        - {feature: 190, name: P5_fourier_n+12, kind: interval, polarity: -1, theta_lo: 0.007057697046548128, theta_hi: 0.01172478124499321, alpha: 0.12437574371646139}
+        - {feature: 57, name: B4_std_diff_cut_0.9, kind: interval, polarity: 1, theta_lo: 0.008638129103928804, theta_hi: 0.015905603766441345, alpha: 0.126316298514703}
+        - {feature: 155, name: B9_minima_distance, kind: interval, polarity: -1, theta_lo: 0.995072603225708, theta_hi: 1.2437782287597656, alpha: 0.1415684411721022}
+        - {feature: 5, name: B3_mean_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0011110100313089788, theta_hi: 0.003410877543501556, alpha: 0.1523155270157631}
+        - {feature: 56, name: B4_std_diff_cut_0.75, kind: interval, polarity: -1, theta_lo: 0.004690280416980386, theta_hi: 0.008999427780508995, alpha: 0.14250813260139494}
+        - {feature: 16, name: B3_mean_diff_cut_2.25, kind: interval, polarity: -1, theta_lo: 0.018923962488770485, theta_hi: 0.03211543709039688, alpha: 0.1254436756816137}
+        - {feature: 192, name: P6_ellipse_major_semi_axis, kind: interval, polarity: -1, theta_lo: 3.588923454284668, theta_hi: 4.023533821105957, alpha: 0.1356792054304729}
+        - {feature: 83, name: B4_std_diff_cut_4.8, kind: interval, polarity: 1, theta_lo: 0.26676125824451447, theta_hi: 0.30771997570991516, alpha: 0.13702002244591482}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: 1, theta_lo: 0.42653508484363556, theta_hi: 2.1377978324890137, alpha: 0.13430733913675097}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: -1, theta_lo: 0.02247048355638981, theta_hi: 0.15274645388126373, alpha: 0.14736412281387337}
+        - {feature: 180, name: P5_fourier_n+7, kind: interval, polarity: 1, theta_lo: 0.02762717567384243, theta_hi: 0.07778586074709892, alpha: 0.12360259112005283}
+        - {feature: 212, name: S_compactness, kind: interval, polarity: 1, theta_lo: 16.687742233276367, theta_hi: 32.48751640319824, alpha: 0.12369714665670523}
+        - {feature: 55, name: B4_std_diff_cut_0.6, kind: interval, polarity: -1, theta_lo: 0.0029517471557483077, theta_hi: 0.008853206876665354, alpha: 0.12627854220967832}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.09024988114833832, theta_hi: 0.1523548811674118, alpha: 0.13227279138789522}
+        - {feature: 214, name: S_span_ratio, kind: interval, polarity: -1, theta_lo: 1.1926031708717346, theta_hi: 1.9366589784622192, alpha: 0.12226640235540395}
+        - {feature: 168, name: P4_std_centroid_dist, kind: threshold, polarity: 1, theta: 1.4617722034454346, alpha: 0.1295155161640245}
+        - {feature: 168, name: P4_std_centroid_dist, kind: interval, polarity: -1, theta_lo: 0.7146601676940918, theta_hi: 1.608761489391327, alpha: 0.1252052133447886}
+        - {feature: 172, name: P5_fourier_n+3, kind: interval, polarity: -1, theta_lo: 0.03096688073128462, theta_hi: 0.07473792880773544, alpha: 0.12354058274503577}
+        - {feature: 156, name: B10_minima_angle, kind: interval, polarity: 1, theta_lo: 1.0733774900436401, theta_hi: 2.1205750703811646, alpha: 0.14747800730848792}
+hmm:
+  classes: [corridor, doorway, room]
+  move_threshold_m: 0.05
+  move_threshold_rad: 0.05
+  observation:
+    - [0.9822761194029851, 0.005130597014925373, 0.012593283582089552]
+    - [0.18902439024390244, 0.6707317073170732, 0.1402439024390244]
+    - [0.003246331645240878, 0.004934424100766134, 0.991819244253993]
+  transition_move:
+    - [0.9887459807073955, 0.010718113612004287, 0.0005359056806002144]
+    - [0.2631578947368421, 0.5394736842105263, 0.19736842105263158]
+    - [0.00016482610845557937, 0.00263721773528927, 0.9971979561562552]
+  transition_stay:
+    - [0.99, 0.005, 0.005]
+    - [0.005, 0.99, 0.005]
+    - [0.005, 0.005, 0.99]
+  notes:
+    observation: confusion of the decision list on 10000 fresh scans simulated on the training maps (seed 11400714819323198486), rows truth, + pseudocount per cell, row-normalised
+    observation_counts: 2105 10 26; 30 109 22; 24 37 7637
+    transition_move: 1000 simulated forward steps of 0.2,0.5 m per map from uniform free labelled poses with clearance >= robot radius, collision-free, + pseudocount per cell, row-normalised
+    transition_move_counts: 1844 19 0; 19 40 14; 0 15 6049
+    transition_stay: identity with leak 0.01 spread evenly
+    pseudocount: 1

@@ -197,6 +197,9 @@ WorldConfig::WorldConfig()
   common_objects.push_back(makeRule("person", P::FLOOR, 0.25, 2, 0.9, 0.5, 0.3));
   corridor_objects.push_back(makeRule("fire_extinguisher", P::WALL, 0.8, 3, 0.5, 0.2, 0.2));
   corridor_objects.push_back(makeRule("plant", P::FLOOR_WALL, 0.5, 3, 0.5, 0.4, 0.4));
+  // Corridor-side furniture (real corridors are lined with it; generator_gap.md): occupied in the map.
+  corridor_objects.push_back(makeRule("cabinet", P::FLOOR_WALL, 0.8, 30, 0.6, 1.0, 0.45));
+  corridor_objects.push_back(makeRule("shelf", P::FLOOR_WALL, 0.6, 20, 0.9, 1.2, 0.35));
 }
 
 namespace
@@ -281,7 +284,19 @@ bool validateWorldConfig(const WorldConfig& c, std::string* error)
       !checkValue(c.second_door_probability, "second_door_probability", 0.0, 1.0, err) ||
       !checkValue(c.neighbour_door_probability, "neighbour_door_probability", 0.0, 1.0, err) ||
       !checkValue(c.clutter_density, "clutter_density", 0.0, 1.0, err) ||
-      !checkValue(c.chair_probability, "chair_probability", 0.0, 1.0, err))
+      !checkValue(c.chair_probability, "chair_probability", 0.0, 1.0, err) ||
+      !checkValue(c.corridor_pier_density, "corridor_pier_density", 0.0, 5.0, err) ||
+      !checkRange(c.corridor_pier_width, "corridor_pier_width", c.resolution, 10.0, err) ||
+      !checkRange(c.corridor_pier_depth, "corridor_pier_depth", c.resolution, 2.0, err) ||
+      !checkValue(c.door_recess_probability, "door_recess_probability", 0.0, 1.0, err) ||
+      !checkRange(c.door_recess_depth, "door_recess_depth", c.resolution, 2.0, err) ||
+      !checkRange(c.door_recess_width, "door_recess_width", c.resolution, 5.0, err) ||
+      !checkValue(c.wall_roughness, "wall_roughness", 0.0, 1.0, err) ||
+      !checkValue(c.desk_legs_probability, "desk_legs_probability", 0.0, 1.0, err) ||
+      !checkValue(c.pedestal_probability, "pedestal_probability", 0.0, 1.0, err) ||
+      !checkRange(c.chair_radius, "chair_radius", c.resolution, 1.0, err) ||
+      !checkRange(c.wall_bump_length, "wall_bump_length", c.resolution, 5.0, err) ||
+      !checkRange(c.wall_bump_depth, "wall_bump_depth", c.resolution, 1.0, err))
   {
     return false;
   }
@@ -653,14 +668,26 @@ void applyNode(const YAML::Node& n, const std::string& path, WorldConfig* c)
                                                   {"second_door_probability", &c->second_door_probability},
                                                   {"neighbour_door_probability", &c->neighbour_door_probability},
                                                   {"clutter_density", &c->clutter_density},
-                                                  {"chair_probability", &c->chair_probability}};
+                                                  {"chair_probability", &c->chair_probability},
+                                                  {"corridor_pier_density", &c->corridor_pier_density},
+                                                  {"door_recess_probability", &c->door_recess_probability},
+                                                  {"wall_roughness", &c->wall_roughness},
+                                                  {"desk_legs_probability", &c->desk_legs_probability},
+                                                  {"pedestal_probability", &c->pedestal_probability}};
   const std::map<std::string, WorldRange*> ranges = {{"corridor_width", &c->corridor_width},
                                                      {"wing_depth", &c->wing_depth},
                                                      {"room_width", &c->room_width},
                                                      {"room_depth", &c->room_depth},
                                                      {"large_room_width", &c->large_room_width},
                                                      {"door_width", &c->door_width},
-                                                     {"half_open_angle", &c->half_open_angle}};
+                                                     {"half_open_angle", &c->half_open_angle},
+                                                     {"corridor_pier_width", &c->corridor_pier_width},
+                                                     {"corridor_pier_depth", &c->corridor_pier_depth},
+                                                     {"door_recess_depth", &c->door_recess_depth},
+                                                     {"door_recess_width", &c->door_recess_width},
+                                                     {"wall_bump_length", &c->wall_bump_length},
+                                                     {"wall_bump_depth", &c->wall_bump_depth},
+                                                     {"chair_radius", &c->chair_radius}};
   for (const auto& kv : n)
   {
     const std::string key = kv.first.as<std::string>();

@@ -388,8 +388,13 @@ private:
   void placeTable(int room);
   void placeChairs(const IRect& piece, Side side, double chairs_per_metre, int room, const IRect& area);
   void placeWallFurniture(int room);
+  bool placeLegs(const IRect& r, Side side, int room, const IRect& area);
   std::vector<IRect> areaOf(int region) const;
   void placeObjectRule(const ObjectRule& rule, int region);
+  void placeDoorRecesses();
+  void placeCorridorPiers();
+  void roughenWalls();
+  bool bumpKeepsRegionConnected(int x, int y) const;
   void furnish();
   void fillWorld(World* world) const;
 };
@@ -1566,7 +1571,7 @@ void Builder::placeTable(int room)
       {
         continue;
       }
-      const double r = rng_.uniform(0.18, 0.23) / res_;
+      const double r = rng_.uniform(c_.chair_radius) / res_;
       const double off = rng_.uniform(0.0, 0.15) / res_ + r;
       const double along = (long_x ? top.x0 : top.y0) + (i + 0.5) * len / n;
       double cx = along;
@@ -1603,7 +1608,7 @@ void Builder::placeChairs(const IRect& piece, Side side, double chairs_per_metre
     {
       continue;
     }
-    const double r = rng_.uniform(0.18, 0.25) / res_;
+    const double r = rng_.uniform(c_.chair_radius) / res_;
     const double gap = rng_.uniform(0.05, 0.3) / res_;
     const double along = (horizontal ? piece.x0 : piece.y0) + (i + 0.5) * len / n + rng_.uniform(-0.15, 0.15) / res_;
     double cx = along;
@@ -1631,6 +1636,89 @@ void Builder::placeChairs(const IRect& piece, Side side, double chairs_per_metre
   }
 }
 
+/// A see-through desk: the top r must lie on free cells outside the keep-out zones; four leg blobs (and with
+/// pedestal_probability a drawer pedestal at one end, against the wall) are occupied, and r becomes keep-out so no
+/// other piece goes under the top. False (nothing placed) when r does not fit.
+bool Builder::placeLegs(const IRect& r, Side side, int room, const IRect& area)
+{
+  if (r.empty() || !area.containsRect(r) || !cellsFree(r) || hitsKeepout(r, room) || r.w() < 3 || r.h() < 3)
+  {
+    return false;
+  }
+  const int leg = std::max(1, cells(0.05));
+  const IRect legs[4] = {{r.x0, r.y0, r.x0 + leg, r.y0 + leg},
+                         {r.x1 - leg, r.y0, r.x1, r.y0 + leg},
+                         {r.x0, r.y1 - leg, r.x0 + leg, r.y1},
+                         {r.x1 - leg, r.y1 - leg, r.x1, r.y1}};
+  for (const auto& l : legs)
+  {
+    tryOccupy(l, room, area);
+  }
+  if (rng_.chance(c_.pedestal_probability))
+  {
+    // 0.4 m wide, 80 % of the depth, at a random end, flush with the wall.
+    const bool horizontal = side == SIDE_BOTTOM || side == SIDE_TOP;
+    const int along = std::min(horizontal ? r.w() : r.h(), cells(0.4));
+    const int across = std::max(1, (horizontal ? r.h() : r.w()) * 4 / 5);
+    const bool low_end = rng_.chance(0.5);
+    IRect p = r;
+    if (horizontal)
+    {
+      p.x0 = low_end ? r.x0 : r.x1 - along;
+      p.x1 = p.x0 + along;
+      p.y0 = side == SIDE_BOTTOM ? r.y0 : r.y1 - across;
+      p.y1 = p.y0 + across;
+    }
+    else
+    {
+      p.y0 = low_end ? r.y0 : r.y1 - along;
+      p.y1 = p.y0 + along;
+      p.x0 = side == SIDE_LEFT ? r.x0 : r.x1 - across;
+      p.x1 = p.x0 + across;
+    }
+    // The pedestal may overlap a leg cell: occupy only what is still free.
+    IRect q = p;
+    bool ok = true;
+    for (int y = q.y0; y < q.y1 && ok; ++y)
+    {
+      for (int x = q.x0; x < q.x1 && ok; ++x)
+      {
+        ok = cell_[index(x, y)] == CELL_FREE || cell_[index(x, y)] == CELL_FURNITURE;
+      }
+    }
+    if (ok)
+    {
+      std::vector<int> placed;
+      for (int y = q.y0; y < q.y1; ++y)
+      {
+        for (int x = q.x0; x < q.x1; ++x)
+        {
+          if (cell_[index(x, y)] == CELL_FREE)
+          {
+            cell_[index(x, y)] = CELL_FURNITURE;
+            placed.push_back(index(x, y));
+          }
+        }
+      }
+      const int n = static_cast<int>(placed.size());
+      if (reachable(room, nullptr) == free_count_[room] - n)
+      {
+        free_count_[room] -= n;
+        addFurniture("pedestal", q, 0.6, inwardYaw(side), room, false, false);
+      }
+      else
+      {
+        for (int i : placed)
+        {
+          cell_[i] = CELL_FREE;
+        }
+      }
+    }
+  }
+  keepout_[room].push_back(r);
+  return true;
+}
+
 void Builder::placeWallFurniture(int room)
 {
   const RoomTypeConfig& type = *room_type_[room];
@@ -1656,11 +1744,27 @@ void Builder::placeWallFurniture(int room)
     const int depth = std::max(1, cells(rng_.uniform(kind.depth)));
     IRect r;
     Side side = SIDE_BOTTOM;
-    if (!wallSpot(in, length, depth, &r, &side) || !tryOccupy(r, room, in))
+    const bool has_legs = kind.chairs_per_metre > 0.0;  // desks and benches stand on legs; the rest are solid
+    if (!wallSpot(in, length, depth, &r, &side))
     {
       continue;
     }
-    addFurniture(kind.name, r, rng_.uniform(kind.height), inwardYaw(side), room, false, false);
+    if (has_legs && c_.desk_legs_probability > 0.0 && rng_.chance(c_.desk_legs_probability))
+    {
+      if (!placeLegs(r, side, room, in))
+      {
+        continue;
+      }
+      addFurniture(kind.name, r, rng_.uniform(kind.height), inwardYaw(side), room, false, true);
+    }
+    else
+    {
+      if (!tryOccupy(r, room, in))
+      {
+        continue;
+      }
+      addFurniture(kind.name, r, rng_.uniform(kind.height), inwardYaw(side), room, false, false);
+    }
     lined += length;
     if (kind.chairs_per_metre > 0.0)
     {
@@ -1817,6 +1921,204 @@ void Builder::placeObjectRule(const ObjectRule& rule, int region)
   }
 }
 
+/// Door niches: two piers on the corridor face either side of the door's passage zone, so that the opening sits in
+/// a recess as real office doors often do (seen from the corridor: a notch in the wall at every door).
+void Builder::placeDoorRecesses()
+{
+  if (c_.door_recess_probability <= 0.0)
+  {
+    return;  // draws nothing, so buildings without recesses keep their random stream
+  }
+  for (const auto& d : doors_)
+  {
+    const Tile& lo = tiles_[d.seg.lo];
+    const Tile& hi = tiles_[d.seg.hi];
+    const bool lo_corridor = lo.region == REGION_CORRIDOR;
+    if ((lo_corridor == (hi.region == REGION_CORRIDOR)) || !rng_.chance(c_.door_recess_probability))
+    {
+      continue;
+    }
+    const bool v = d.seg.vertical;
+    const Tile& corridor = lo_corridor ? lo : hi;
+    const int face = lo_corridor ? (v ? lo.in.x1 : lo.in.y1) : (v ? hi.in.x0 : hi.in.y0);
+    const int depth = std::max(1, cells(rng_.uniform(c_.door_recess_depth)));
+    const int n0 = lo_corridor ? face - depth : face;
+    const int n1 = lo_corridor ? face : face + depth;
+    const int margin = cells(0.3);  // as doorZones(): the passage in front of the opening stays clear
+    for (int side = 0; side < 2; ++side)
+    {
+      const int w = std::max(1, cells(rng_.uniform(c_.door_recess_width)));
+      const int a0 = side == 0 ? d.d0 - margin - w : d.d1 + margin;
+      const int a1 = a0 + w;
+      const IRect r = v ? IRect{n0, a0, n1, a1} : IRect{a0, n0, a1, n1};
+      const Side wall_side = v ? (lo_corridor ? SIDE_RIGHT : SIDE_LEFT) : (lo_corridor ? SIDE_TOP : SIDE_BOTTOM);
+      if (wallBehind(r, wall_side) && tryOccupy(r, REGION_CORRIDOR, corridor.in))
+      {
+        addFurniture("pier", r, 2.6, inwardYaw(wall_side), REGION_CORRIDOR, false, false);
+      }
+    }
+  }
+}
+
+/// Columns and wall piers along the corridor walls, corridor_pier_density per metre of wall face.
+void Builder::placeCorridorPiers()
+{
+  if (c_.corridor_pier_density <= 0.0)
+  {
+    return;
+  }
+  for (const IRect& area : areaOf(REGION_CORRIDOR))
+  {
+    const double perimeter = 2.0 * (area.w() + area.h()) * res_;
+    const int count = static_cast<int>(std::lround(c_.corridor_pier_density * perimeter));
+    for (int k = 0; k < count; ++k)
+    {
+      const int length = std::max(1, cells(rng_.uniform(c_.corridor_pier_width)));
+      const int depth = std::max(1, cells(rng_.uniform(c_.corridor_pier_depth)));
+      IRect r;
+      Side side = SIDE_BOTTOM;
+      // Only against a real wall (a side of one corridor rectangle can open into another one).
+      if (wallSpot(area, length, depth, &r, &side) && wallBehind(r, side) && tryOccupy(r, REGION_CORRIDOR, area))
+      {
+        addFurniture("pier", r, 2.6, inwardYaw(side), REGION_CORRIDOR, false, false);
+      }
+    }
+  }
+}
+
+/// True when occupying free cell (x, y) cannot disconnect the free cells around it: its free 8-neighbours form one
+/// 4-connected group within the 3 x 3 window (a "simple point"), so global connectivity is preserved too.
+bool Builder::bumpKeepsRegionConnected(int x, int y) const
+{
+  bool free[3][3] = {};
+  int n_free = 0;
+  for (int dy = -1; dy <= 1; ++dy)
+  {
+    for (int dx = -1; dx <= 1; ++dx)
+    {
+      const bool f = (dx != 0 || dy != 0) && inGrid(x + dx, y + dy) && cell_[index(x + dx, y + dy)] == CELL_FREE;
+      free[dy + 1][dx + 1] = f;
+      n_free += f ? 1 : 0;
+    }
+  }
+  if (n_free == 0)
+  {
+    return false;
+  }
+  bool seen[3][3] = {};
+  int stack[9][2];
+  int top = 0;
+  int reached = 0;
+  for (int i = 0; i < 9 && top == 0 && reached == 0; ++i)
+  {
+    if (free[i / 3][i % 3])
+    {
+      stack[top][0] = i / 3;
+      stack[top][1] = i % 3;
+      ++top;
+      seen[i / 3][i % 3] = true;
+    }
+  }
+  while (top > 0)
+  {
+    --top;
+    const int r = stack[top][0];
+    const int c = stack[top][1];
+    ++reached;
+    const int nr[4] = {r - 1, r + 1, r, r};
+    const int nc[4] = {c, c, c - 1, c + 1};
+    for (int k = 0; k < 4; ++k)
+    {
+      if (nr[k] >= 0 && nr[k] < 3 && nc[k] >= 0 && nc[k] < 3 && free[nr[k]][nc[k]] && !seen[nr[k]][nc[k]])
+      {
+        seen[nr[k]][nc[k]] = true;
+        stack[top][0] = nr[k];
+        stack[top][1] = nc[k];
+        ++top;
+      }
+    }
+  }
+  return reached == n_free;
+}
+
+/// Small bumps on the free wall faces of rooms and corridor (skirting, radiators, door frames, sockets, plaster):
+/// about wall_roughness of the face length is covered. Runs after the furniture; each cell only goes when it keeps
+/// its neighbourhood connected and lies outside the door zones, so reachability is unchanged.
+void Builder::roughenWalls()
+{
+  if (c_.wall_roughness <= 0.0)
+  {
+    return;
+  }
+  const double mean_length = 0.5 * (c_.wall_bump_length.min + c_.wall_bump_length.max) / res_;
+  const double start_p = std::min(1.0, c_.wall_roughness / std::max(1.0, mean_length));
+  for (int region = 0; region <= roomCount(); ++region)
+  {
+    for (const IRect& area : areaOf(region))
+    {
+      for (int s = 0; s < 4; ++s)
+      {
+        const Side side = static_cast<Side>(s);
+        const bool horizontal = side == SIDE_BOTTOM || side == SIDE_TOP;
+        const int n = horizontal ? area.w() : area.h();
+        for (int p = 0; p < n; ++p)
+        {
+          if (!rng_.chance(start_p))
+          {
+            continue;
+          }
+          const int length = std::max(1, cells(rng_.uniform(c_.wall_bump_length)));
+          const int depth = std::max(1, cells(rng_.uniform(c_.wall_bump_depth)));
+          for (int a = p; a < std::min(n, p + length); ++a)
+          {
+            for (int t = 0; t < depth; ++t)
+            {
+              int x = 0;
+              int y = 0;
+              switch (side)
+              {
+                case SIDE_BOTTOM:
+                  x = area.x0 + a;
+                  y = area.y0 + t;
+                  break;
+                case SIDE_TOP:
+                  x = area.x0 + a;
+                  y = area.y1 - 1 - t;
+                  break;
+                case SIDE_LEFT:
+                  x = area.x0 + t;
+                  y = area.y0 + a;
+                  break;
+                case SIDE_RIGHT:
+                  x = area.x1 - 1 - t;
+                  y = area.y0 + a;
+                  break;
+              }
+              // The cell behind (towards the wall) must already be solid: bumps grow out of the wall face.
+              const int bx = side == SIDE_LEFT ? x - 1 : (side == SIDE_RIGHT ? x + 1 : x);
+              const int by = side == SIDE_BOTTOM ? y - 1 : (side == SIDE_TOP ? y + 1 : y);
+              if (!inGrid(bx, by) || !inGrid(x, y))
+              {
+                break;
+              }
+              const uint8_t behind = cell_[index(bx, by)];
+              const IRect cell{x, y, x + 1, y + 1};
+              if (cell_[index(x, y)] != CELL_FREE || region_[index(x, y)] != region ||
+                  !(behind == CELL_WALL || (t > 0 && behind == CELL_FURNITURE)) || hitsKeepout(cell, region) ||
+                  index(x, y) == seed_cell_[region] || !bumpKeepsRegionConnected(x, y))
+              {
+                break;
+              }
+              cell_[index(x, y)] = CELL_FURNITURE;
+              --free_count_[region];
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 void Builder::furnish()
 {
   const int n = roomCount();
@@ -1832,6 +2134,8 @@ void Builder::furnish()
       }
     }
   };
+  placeDoorRecesses();
+  placeCorridorPiers();
   for (int room = 1; room <= n; ++room)
   {
     const RoomTypeConfig& type = *room_type_[room];
@@ -1850,6 +2154,7 @@ void Builder::furnish()
   rules(c_.common_objects, true, REGION_CORRIDOR);
   rules(c_.corridor_objects, false, REGION_CORRIDOR);
   rules(c_.common_objects, false, REGION_CORRIDOR);
+  roughenWalls();
 }
 
 void Builder::fillWorld(World* world) const

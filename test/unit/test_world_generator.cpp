@@ -446,6 +446,101 @@ TEST(WorldGenerator, StyleFileDefaultsMatchTheBuiltInDefaults)
   EXPECT_EQ(by_default.style, "loop");
 }
 
+TEST(WorldGenerator, WallRoughnessOnlyAddsBumpsOnWallFaces)
+{
+  // Roughening runs after everything else, so the smooth and the rough building share all other cells.
+  sp::WorldConfig smooth = smallConfig();
+  smooth.wall_roughness = 0.0;
+  sp::WorldConfig rough = smallConfig();
+  rough.wall_roughness = 0.5;
+  rough.wall_bump_depth = {0.05, 0.1};  // 1..2 cells
+  const sp::World a = sp::generateWorld(smooth, 8);
+  const sp::World b = sp::generateWorld(rough, 8);
+  const cv::Mat added = (a.occupancy == sp::OCCUPANCY_FREE) & (b.occupancy == sp::OCCUPANCY_OCCUPIED);
+  const cv::Mat removed = (a.occupancy != sp::OCCUPANCY_FREE) & (b.occupancy == sp::OCCUPANCY_FREE);
+  EXPECT_EQ(cv::countNonZero(removed), 0);
+  const int n_added = cv::countNonZero(added);
+  const int n_free = cv::countNonZero(a.occupancy == sp::OCCUPANCY_FREE);
+  EXPECT_GT(n_added, 1000);
+  EXPECT_LT(n_added, n_free / 20);  // a thin skin, not clutter
+  // Every bump cell touches (4-neighbourhood, up to 2 cells deep) a cell that was solid in the smooth building.
+  for (int r = 2; r < added.rows - 2; ++r)
+  {
+    for (int c = 2; c < added.cols - 2; ++c)
+    {
+      if (added.at<uint8_t>(r, c) == 0)
+      {
+        continue;
+      }
+      bool near_solid = false;
+      for (int d = 1; d <= 2 && !near_solid; ++d)
+      {
+        near_solid = a.occupancy.at<uint8_t>(r - d, c) == sp::OCCUPANCY_OCCUPIED ||
+                     a.occupancy.at<uint8_t>(r + d, c) == sp::OCCUPANCY_OCCUPIED ||
+                     a.occupancy.at<uint8_t>(r, c - d) == sp::OCCUPANCY_OCCUPIED ||
+                     a.occupancy.at<uint8_t>(r, c + d) == sp::OCCUPANCY_OCCUPIED;
+      }
+      ASSERT_TRUE(near_solid) << "bump cell (" << c << ", " << r << ") floats in free space";
+    }
+  }
+  // Labels follow the free cells, and every free cell stays reachable.
+  EXPECT_EQ(cv::countNonZero((b.labels != 0) & (b.occupancy != sp::OCCUPANCY_FREE)), 0);
+  EXPECT_EQ(cv::countNonZero((b.occupancy == sp::OCCUPANCY_FREE) & (b.labels == 0)), 0);
+  const cv::Mat reached = reachFromCorridor(b);
+  EXPECT_EQ(cv::countNonZero((b.occupancy == sp::OCCUPANCY_FREE) & (reached == 0)), 0);
+  EXPECT_EQ(a.rooms.size(), b.rooms.size());
+  EXPECT_EQ(sp::doorsYaml(a), sp::doorsYaml(b));
+}
+
+TEST(WorldGenerator, CorridorPiersDoorNichesAndSeeThroughDesks)
+{
+  sp::WorldConfig c = smallConfig();
+  c.corridor_pier_density = 0.2;
+  c.corridor_pier_depth = {0.2, 0.4};
+  c.door_recess_probability = 1.0;
+  c.desk_legs_probability = 1.0;
+  c.pedestal_probability = 0.0;
+  const sp::World w = sp::generateWorld(c, 3);
+  int piers = 0;
+  int desks = 0;
+  for (const auto& f : w.furniture)
+  {
+    if (f.kind == "pier")
+    {
+      ++piers;
+      EXPECT_EQ(f.room_id, 0);
+      EXPECT_TRUE(w.rooms[0].contains(0.5 * (f.rect.x_min + f.rect.x_max), 0.5 * (f.rect.y_min + f.rect.y_max)));
+      EXPECT_LE(std::min(f.rect.width(), f.rect.height()), 0.5 + 1e-9);  // depth into the corridor
+      int col = 0;
+      int row = 0;
+      ASSERT_TRUE(w.worldToCell(0.5 * (f.rect.x_min + f.rect.x_max), 0.5 * (f.rect.y_min + f.rect.y_max), &col, &row));
+      EXPECT_EQ(w.occupancy.at<uint8_t>(row, col), sp::OCCUPANCY_OCCUPIED);
+    }
+    if (f.kind == "desk" || f.kind == "bench")
+    {
+      ++desks;
+      // Legs only: the middle of the top is free floor at laser height, a corner cell is a leg.
+      EXPECT_TRUE(f.legs_only) << f.kind;
+      int col = 0;
+      int row = 0;
+      ASSERT_TRUE(w.worldToCell(0.5 * (f.rect.x_min + f.rect.x_max), 0.5 * (f.rect.y_min + f.rect.y_max), &col, &row));
+      EXPECT_EQ(w.occupancy.at<uint8_t>(row, col), sp::OCCUPANCY_FREE) << f.kind;
+      ASSERT_TRUE(w.worldToCell(f.rect.x_min + 0.01, f.rect.y_min + 0.01, &col, &row));
+      EXPECT_EQ(w.occupancy.at<uint8_t>(row, col), sp::OCCUPANCY_OCCUPIED) << f.kind;
+    }
+  }
+  // The small loop has ~80 m of corridor walls and ~20 corridor doors: dozens of piers (each door gives up to two).
+  EXPECT_GT(piers, 20);
+  EXPECT_GT(desks, 5);
+  const cv::Mat reached = reachFromCorridor(w);
+  EXPECT_EQ(cv::countNonZero((w.occupancy == sp::OCCUPANCY_FREE) & (reached == 0)), 0);
+  EXPECT_EQ(cv::countNonZero((w.labels != 0) & (w.occupancy != sp::OCCUPANCY_FREE)), 0);
+  // Determinism with the new features on.
+  const sp::World again = sp::generateWorld(c, 3);
+  EXPECT_EQ(cv::countNonZero(w.occupancy != again.occupancy), 0);
+  EXPECT_EQ(sp::objectsYaml(w), sp::objectsYaml(again));
+}
+
 TEST(WorldConfig, StylesMergeOverDefaultsKeyByKey)
 {
   const std::string yaml = R"(
@@ -511,6 +606,9 @@ TEST(WorldConfig, BadConfigsGiveClearErrors)
       {"defaults: [1, 2]", "", "expected a mapping"},
       {"defaults: {width: [", "", "YAML error at line"},
       {"colours: {}", "", "colours: unknown key"},
+      {"defaults: {wall_roughness: 1.5}", "", "wall_roughness"},
+      {"defaults: {corridor_pier_depth: [0.5, 0.1]}", "", "corridor_pier_depth"},
+      {"defaults: {chair_radius: 0.1}", "", "chair_radius: expected [min, max]"},
   };
   for (const auto& c : cases)
   {

@@ -171,7 +171,7 @@ struct WorldConfig
   double height = 40.0;                    ///< m, building extent along y
   double margin = 1.0;                     ///< m, border around the building in the map
   double resolution = 0.05;                ///< m per cell
-  WorldRange corridor_width{1.8, 2.4};     ///< m, clear corridor width (wall centre to wall centre)
+  WorldRange corridor_width{1.6, 3.0};     ///< m, corridor width (wall centre to wall centre)
   WorldRange wing_depth{13.0, 16.0};       ///< m, depth of one wing of the L and T layouts (facade to facade)
   WorldRange room_width{3.0, 5.5};         ///< m, room extent along the corridor
   WorldRange room_depth{4.0, 6.5};         ///< m, room extent away from the corridor (deeper blocks get rows)
@@ -191,10 +191,27 @@ struct WorldConfig
   double neighbour_door_probability = 0.1;     ///< chance of an extra door between two adjacent rooms
   double clutter_density = 0.35;               ///< fraction of a room's wall length lined with furniture
   double chair_probability = 0.8;              ///< chance of a chair at each desk / bench / table side
-  bool outside_unknown = true;                 ///< outside cells are OCCUPANCY_UNKNOWN (else OCCUPANCY_OCCUPIED)
-  std::vector<RoomTypeConfig> room_types;      ///< at least one
-  std::vector<ObjectRule> common_objects;      ///< tried in every room and in the corridor (people)
-  std::vector<ObjectRule> corridor_objects;    ///< tried in the corridor only
+  // Realism of the corridor walls and wall faces (dev/experiments/generator_gap.md): real corridors are lined with
+  // columns, wall piers and door niches, and real wall faces are not ruler-straight; without these the classifier
+  // learns "straight = corridor, jagged = room" and calls real corridors rooms.
+  double corridor_pier_density = 0.0;        ///< piers / columns per metre of corridor wall face (0 = none)
+  WorldRange corridor_pier_width{0.3, 1.0};  ///< m, pier extent along the wall
+  WorldRange corridor_pier_depth{0.1, 0.5};  ///< m, how far a pier juts into the corridor
+  double door_recess_probability = 0.0;      ///< chance that a corridor door sits in a niche between two piers
+  WorldRange door_recess_depth{0.2, 0.5};    ///< m, niche depth (the flanking piers jut this far)
+  WorldRange door_recess_width{0.2, 0.6};    ///< m, width of each flanking pier along the wall
+  double wall_roughness = 0.3;               ///< fraction of free wall-face cells covered by small bumps
+  /// Chance that a desk or bench along a wall shows at laser height as it does to a real scanner: four legs and
+  /// sometimes a drawer pedestal, not a solid block (beams pass under the top and reach the wall behind).
+  double desk_legs_probability = 0.0;
+  double pedestal_probability = 0.5;         ///< chance of a drawer pedestal under such a see-through desk
+  WorldRange chair_radius{0.06, 0.12};       ///< m, a chair's footprint at laser height (its column / base)
+  WorldRange wall_bump_length{0.05, 0.3};    ///< m, bump extent along the wall
+  WorldRange wall_bump_depth{0.05, 0.1};     ///< m, bump extent away from the wall
+  bool outside_unknown = true;               ///< outside cells are OCCUPANCY_UNKNOWN (else OCCUPANCY_OCCUPIED)
+  std::vector<RoomTypeConfig> room_types;    ///< at least one
+  std::vector<ObjectRule> common_objects;    ///< tried in every room and in the corridor (people)
+  std::vector<ObjectRule> corridor_objects;  ///< tried in the corridor only
 };
 
 /// A room, or the corridor (id 0, type "corridor").
@@ -294,7 +311,7 @@ bool listWorldStyles(const std::string& path, std::vector<std::string>* names, s
 
 /**
  * Generates a building. A layout that cannot be completed (a room where no door fits) is drawn again from the
- * same random stream, up to 20 times, so the result still depends on the seed alone. Takes about 0.2 s of one
+ * same random stream, up to 20 times, so the result still depends on the seed alone. Takes about 0.3-0.5 s of one
  * core for the default 60 x 40 m building.
  * @return false with a reason in *error when the config is invalid (validateWorldConfig()) or the building
  *         cannot be laid out; *world is then left unspecified.

@@ -1,37 +1,44 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on data the package owns. Generates three training buildings and one unseen test
-# building, trains the laser place classifier on scans simulated in the training buildings (as Rottmann et al.
-# trained on simulated scans) and evaluates it on the unseen building; with ../shared/data present, also on the
-# real Intel Research Lab scans.
+# `make demo`: the main job on data the package owns (no downloads, no third-party data needed):
+#  1. generate an office building the shipped models have never seen, and drive a simulated robot through it;
+#  2. classify that run (and the committed test run) with the shipped 360-degree model;
+#  3. train a fresh model on three other generated buildings and evaluate it on the unseen one;
+#  4. with ../shared/data present, evaluate the shipped 180-degree model on the real Intel Research Lab scans.
 set -euo pipefail
 out=${1:?usage: demo.sh OUT_DIR}
+pkg=$(rospack find semantic_places)
 mkdir -p "$out"
 rooms="office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room,stairs=corridor"
-scanner=(--fov 180 --beams 180 --max-range 20)
 
-echo "== 1. generate buildings =="
-for s in 1 2 3 101; do
-  rosrun semantic_places generate_world --seed "$s" --out "$out/world_$s"
+echo "== 1. a new building (seed 101) and a 2-minute simulated run through it =="
+rosrun semantic_places generate_world --seed 101 --out "$out/world_101"
+rosrun semantic_places simulate_run --world "$out/world_101" --out "$out/run_101.bag" --duration 120 --seed 3 --camera
+
+echo
+echo "== 2. shipped model models/laser_360.yaml on that run (ground truth from /ground_truth/place) =="
+rosrun semantic_places evaluate --model "$pkg/models/laser_360.yaml" --bag "$out/run_101.bag" --class-map "$rooms"
+echo
+echo "   ... and on the committed test run test/data/sim_run.bag"
+rosrun semantic_places evaluate --model "$pkg/models/laser_360.yaml" --bag "$pkg/test/data/sim_run.bag" \
+  --class-map "$rooms"
+
+echo
+echo "== 3. train on buildings 1-3 (360-degree scanner), evaluate on the unseen building 101 =="
+for s in 1 2 3; do
+  rosrun semantic_places generate_world --seed "$s" --out "$out/world_$s" >/dev/null
 done
-
-echo
-echo "== 2. train (corridor / doorway / room) on buildings 1-3 =="
-rosrun semantic_places train --maps "$out"/world_{1,2,3}/map.yaml --class-map "$rooms" "${scanner[@]}" \
-  --samples 12000 --seed 1 --out "$out/model.yaml"
-
-echo
-echo "== 3. evaluate on the unseen building 101 (simulated scans) =="
+rosrun semantic_places train --maps "$out"/world_{1,2,3}/map.yaml --class-map "$rooms" --samples 12000 --seed 1 \
+  --out "$out/model.yaml" | grep -v ' round '
 rosrun semantic_places evaluate --model "$out/model.yaml" --maps "$out/world_101/map.yaml" --class-map "$rooms" \
   --samples 3000 --seed 2
 
 intel="${SEMANTIC_PLACES_DATA:-../shared/data}/scans/intel.scans.jsonl"
+echo
 if [ -f "$intel" ]; then
-  echo
-  echo "== 4. evaluate on the real Intel Research Lab scans ($intel) =="
-  rosrun semantic_places evaluate --model "$out/model.yaml" --scans "$intel" --class-map "$rooms"
+  echo "== 4. shipped model models/laser_180.yaml on the real Intel Research Lab scans ($intel) =="
+  rosrun semantic_places evaluate --model "$pkg/models/laser_180.yaml" --scans "$intel" --class-map "$rooms"
 else
-  echo
   echo "(real Intel scans not found at $intel: skipping the real-data evaluation)"
 fi
 echo
-echo "demo output: $out (model.yaml, world_*/preview.png)"
+echo "demo output in $out: world_*/preview.png (the buildings), run_101.bag (+ .scans.jsonl), model.yaml"

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "semantic_places/core/atomic_file.h"
+#include "semantic_places/core/number_format.h"
 
 namespace semantic_places
 {
@@ -19,43 +20,14 @@ namespace
 {
 using nlohmann::json;
 
-/**
- * Shortest decimal that reads back as the same double, laid out as Python's repr() does (fixed notation for
- * 1e-4 <= |v| < 1e16, so 80 is "80.0", not "8e+01"); integral values get ".0" so they stay floats.
- */
+/// Shortest round-trip decimal (number_format.h), with this format's spelling of non-finite values.
 std::string formatDouble(double v)
 {
   if (!std::isfinite(v))
   {
     return "null";
   }
-  char buf[64];
-  int precision = 1;
-  for (; precision < 17; ++precision)
-  {
-    std::snprintf(buf, sizeof(buf), "%.*e", precision - 1, v);
-    if (std::strtod(buf, nullptr) == v)
-    {
-      break;
-    }
-  }
-  std::snprintf(buf, sizeof(buf), "%.*e", precision - 1, v);
-  const int exponent = std::atoi(std::strchr(buf, 'e') + 1);
-  std::string s = buf;
-  if (exponent >= -4 && exponent < 16)
-  {
-    char fixed_buf[64];
-    std::snprintf(fixed_buf, sizeof(fixed_buf), "%.*f", std::max(0, precision - 1 - exponent), v);
-    if (std::strtod(fixed_buf, nullptr) == v)
-    {
-      s = fixed_buf;
-    }
-  }
-  if (s.find_first_of(".eEn") == std::string::npos)
-  {
-    s += ".0";
-  }
-  return s;
+  return formatShortestDouble(v);
 }
 
 /// Shortest decimal that reads back as the same float (1.09f is "1.09", not 1.0900000333786011), repr() layout.

@@ -223,6 +223,78 @@ int classIndex(const std::vector<std::string>& classes, const std::string& name,
   fail(at(where, node), "unknown class '" + name + "' (not in classes)");
 }
 
+/// A K x K matrix written as K rows of K numbers.
+std::vector<double> readMatrix(const YAML::Node& node, std::size_t k, const std::string& where)
+{
+  requireSequence(node, where);
+  if (node.size() != k)
+  {
+    fail(at(where, node),
+         "has " + std::to_string(node.size()) + " rows, " + std::to_string(k) + " classes need " + std::to_string(k));
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    const std::string rw = where + "[" + std::to_string(i) + "]";
+    const YAML::Node row = requireSequence(node[i], rw);
+    if (row.size() != k)
+    {
+      fail(at(rw, row), "has " + std::to_string(row.size()) + " entries, " + std::to_string(k) + " classes need " +
+                            std::to_string(k));
+    }
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      out.push_back(readFinite(row[j], rw + "[" + std::to_string(j) + "]"));
+    }
+  }
+  return out;
+}
+
+/// The optional hmm section (hmm_filter.h); its classes must be the model's, in the same order.
+HmmModel parseHmm(const YAML::Node& node, const std::vector<std::string>& classes)
+{
+  HmmModel h;
+  const YAML::Node cnode = child(node, "classes", "hmm");
+  h.classes = readStrings(cnode, "hmm.classes");
+  if (h.classes != classes)
+  {
+    fail(at("hmm.classes", cnode), "must equal classes, in the same order");
+  }
+  const std::size_t k = h.classes.size();
+  h.observation = readMatrix(child(node, "observation", "hmm"), k, "hmm.observation");
+  h.transition_move = readMatrix(child(node, "transition_move", "hmm"), k, "hmm.transition_move");
+  h.transition_stay = readMatrix(child(node, "transition_stay", "hmm"), k, "hmm.transition_stay");
+  if (node["move_threshold_m"].IsDefined() && !node["move_threshold_m"].IsNull())
+  {
+    h.move_threshold_m = readFinite(node["move_threshold_m"], "hmm.move_threshold_m");
+  }
+  if (node["move_threshold_rad"].IsDefined() && !node["move_threshold_rad"].IsNull())
+  {
+    h.move_threshold_rad = readFinite(node["move_threshold_rad"], "hmm.move_threshold_rad");
+  }
+  std::string problem;
+  if (!h.validate(&problem))
+  {
+    fail(at("hmm", node), problem);
+  }
+  return h;
+}
+
+void emitMatrix(YAML::Emitter* out, const char* key, const std::vector<double>& m, std::size_t k)
+{
+  *out << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    *out << YAML::Flow << YAML::BeginSeq;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      *out << formatDouble(m[i * k + j]);
+    }
+    *out << YAML::EndSeq;
+  }
+  *out << YAML::EndSeq;
+}
+
 PlaceModel parseModel(const YAML::Node& root)
 {
   if (!root.IsDefined() || root.IsNull())
@@ -445,6 +517,12 @@ PlaceModel parseModel(const YAML::Node& root)
   {
     fail("decision_list", e.what());
   }
+  const YAML::Node hmm = root["hmm"];
+  if (hmm.IsDefined() && !hmm.IsNull())
+  {
+    m.hmm = parseHmm(requireMap(hmm, "hmm"), m.classes);
+    m.hmm_notes = readPairs(hmm["notes"], "hmm.notes");
+  }
   return m;
 }
 
@@ -537,6 +615,21 @@ bool placeModelToYaml(const PlaceModel& model, std::string* yaml, std::string* e
   if (problem.empty())
   {
     uniqueKeys(model.training, "training", &problem);
+  }
+  if (problem.empty() && model.hmm)
+  {
+    if (model.hmm->classes != model.classes)
+    {
+      problem = "hmm: classes differ from the model's classes";
+    }
+    else if (!model.hmm->validate(&problem))
+    {
+      problem = "hmm: " + problem;
+    }
+  }
+  if (problem.empty())
+  {
+    uniqueKeys(model.hmm_notes, "hmm.notes", &problem);
   }
   if (!problem.empty())
   {
@@ -647,6 +740,24 @@ bool placeModelToYaml(const PlaceModel& model, std::string* yaml, std::string* e
   }
   out << YAML::EndSeq;
   out << YAML::EndMap;
+  if (model.hmm)
+  {
+    const HmmModel& h = *model.hmm;
+    out << YAML::Key << "hmm" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "classes" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& c : h.classes)
+    {
+      out << c;
+    }
+    out << YAML::EndSeq;
+    out << YAML::Key << "move_threshold_m" << YAML::Value << formatDouble(h.move_threshold_m);
+    out << YAML::Key << "move_threshold_rad" << YAML::Value << formatDouble(h.move_threshold_rad);
+    emitMatrix(&out, "observation", h.observation, h.size());
+    emitMatrix(&out, "transition_move", h.transition_move, h.size());
+    emitMatrix(&out, "transition_stay", h.transition_stay, h.size());
+    emitPairs(&out, "notes", model.hmm_notes);
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   if (!out.good())
   {

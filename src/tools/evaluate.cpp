@@ -6,10 +6,12 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 
 #include "semantic_places/core/atomic_file.h"
 #include "semantic_places/core/evaluation.h"
+#include "semantic_places/core/hmm_filter.h"
 #include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/scan_sequence.h"
@@ -25,14 +27,36 @@ namespace
 {
 struct Counter
 {
-  ConfusionMatrix matrix;
+  ConfusionMatrix matrix;  ///< raw (single-scan) labels
   std::size_t invalid = 0;
   std::size_t fov_mismatch = 0;
   std::map<std::string, std::size_t> predicted_unlabelled;  ///< predictions on scans without a label
+  // With --hmm: the filtered labels of the same counted scans, and per-scan correctness for the paired tests.
+  ConfusionMatrix hard;
+  ConfusionMatrix soft;
+  std::vector<uint8_t> raw_correct, hard_correct, soft_correct;
+  std::size_t moves = 0, stays = 0;
 };
 
-void evaluateScan(const PlaceClassifier& clf, const ClassMap& class_map, const LaserScan& scan,
-                  const std::string& label, Counter* c)
+/// Where the filter gets MOVE / STAY from (--hmm).
+struct FilterSettings
+{
+  bool enabled = false;
+  HmmModel model;  ///< with the thresholds of --move-threshold / --move-threshold-rad
+};
+
+/// One scan of a time-ordered sequence.
+struct SequenceItem
+{
+  const LaserScan* scan = nullptr;
+  std::string label;
+  std::optional<PoseArray> odom;
+  std::optional<PoseArray> pose;
+};
+
+/// Classifies one scan; counts it into c->matrix. Returns the truth index when the scan counts, -1 otherwise.
+int evaluateScan(const PlaceClassifier& clf, const ClassMap& class_map, const LaserScan& scan, const std::string& label,
+                 Counter* c, PlaceEstimate* est)
 {
   const double fov = std::abs(scan.angle_increment) * static_cast<double>(scan.size());
   const double trained_fov = clf.scanner().fov;
@@ -40,27 +64,124 @@ void evaluateScan(const PlaceClassifier& clf, const ClassMap& class_map, const L
   {
     ++c->fov_mismatch;
   }
-  PlaceEstimate est;
   std::string err;
-  if (!clf.classify(scan, &est, &err))
+  est->label = -1;
+  if (!clf.classify(scan, est, &err))
   {
+    est->label = -1;
     ++c->invalid;
-    return;
+    return -1;
   }
   const std::string truth = class_map.apply(label);
-  const std::string& predicted = clf.classes()[static_cast<std::size_t>(est.label)];
+  const std::string& predicted = clf.classes()[static_cast<std::size_t>(est->label)];
   if (truth == UNLABELLED_CLASS)
   {
     c->matrix.addSkippedUnlabelled();
     ++c->predicted_unlabelled[predicted];
-    return;
+    return -1;
   }
-  if (c->matrix.indexOf(truth) < 0)
+  const int t = c->matrix.indexOf(truth);
+  if (t < 0)
   {
     c->matrix.addSkippedUnknownClass();
-    return;
+    return -1;
   }
-  c->matrix.add(truth, predicted);
+  c->matrix.add(t, est->label);
+  return t;
+}
+
+/// The action between two consecutive scans: from odom when both have it, else from pose, else MOVE.
+HmmAction stepAction(const SequenceItem& prev, const SequenceItem& cur, const HmmModel& model)
+{
+  const std::optional<PoseArray>* a = nullptr;
+  const std::optional<PoseArray>* b = nullptr;
+  if (prev.odom && cur.odom)
+  {
+    a = &prev.odom;
+    b = &cur.odom;
+  }
+  else if (prev.pose && cur.pose)
+  {
+    a = &prev.pose;
+    b = &cur.pose;
+  }
+  if (a == nullptr)
+  {
+    return HmmAction::MOVE;
+  }
+  return actionFromMotion((**b)[0] - (**a)[0], (**b)[1] - (**a)[1], (**b)[2] - (**a)[2], model);
+}
+
+/// Classifies a sequence in time order; with the filter on, runs the hard and the soft HMM from a uniform belief.
+void evaluateSequence(const PlaceClassifier& clf, const ClassMap& class_map, const FilterSettings& filter,
+                      const std::vector<SequenceItem>& items, Counter* c)
+{
+  HmmFilter hard(filter.model);
+  HmmFilter soft(filter.model);
+  for (std::size_t i = 0; i < items.size(); ++i)
+  {
+    PlaceEstimate est;
+    const int truth = evaluateScan(clf, class_map, *items[i].scan, items[i].label, c, &est);
+    if (!filter.enabled)
+    {
+      continue;
+    }
+    // The first scan has no previous one: STAY (a symmetric STAY matrix keeps the uniform Bel(xi_0) uniform).
+    const HmmAction action = i == 0 ? HmmAction::STAY : stepAction(items[i - 1], items[i], filter.model);
+    if (i > 0)
+    {
+      ++(action == HmmAction::MOVE ? c->moves : c->stays);
+    }
+    hard.update(action, est.label);  // an invalid scan (label -1) only predicts
+    soft.updateSoft(
+        action, est.label >= 0 && est.probabilities.size() == filter.model.size() ? est.probabilities.data() : nullptr);
+    if (truth < 0)
+    {
+      continue;
+    }
+    c->hard.add(truth, hard.mostLikely());
+    c->soft.add(truth, soft.mostLikely());
+    c->raw_correct.push_back(est.label == truth ? 1 : 0);
+    c->hard_correct.push_back(hard.mostLikely() == truth ? 1 : 0);
+    c->soft_correct.push_back(soft.mostLikely() == truth ? 1 : 0);
+  }
+}
+
+nlohmann::json testJson(const SignificanceTest& t)
+{
+  nlohmann::json j;
+  j["statistic"] = t.statistic;
+  j["p_value"] = t.p_value;
+  j["dof"] = t.dof;
+  j["valid"] = t.valid;
+  return j;
+}
+
+/// Raw vs filtered on the same scans: McNemar on paired correctness and the two-sample t test of Rottmann et al.
+nlohmann::json significanceJson(const std::vector<uint8_t>& raw, const std::vector<uint8_t>& filtered)
+{
+  std::size_t raw_only = 0, filtered_only = 0;
+  std::vector<double> a, b;
+  for (std::size_t i = 0; i < raw.size(); ++i)
+  {
+    raw_only += raw[i] && !filtered[i] ? 1 : 0;
+    filtered_only += filtered[i] && !raw[i] ? 1 : 0;
+    a.push_back(raw[i]);
+    b.push_back(filtered[i]);
+  }
+  nlohmann::json j;
+  j["mcnemar"] = testJson(mcNemarTest(raw, filtered));
+  j["mcnemar"]["raw_only_correct"] = raw_only;
+  j["mcnemar"]["filtered_only_correct"] = filtered_only;
+  j["mcnemar_exact"] = testJson(mcNemarExactTest(raw_only, filtered_only));
+  j["t_test"] = testJson(studentTTest(b, a));  // t > 0: filtered better
+  return j;
+}
+
+nlohmann::json accuracyOrNull(const ConfusionMatrix& m)
+{
+  const double a = m.accuracy();
+  return std::isfinite(a) ? nlohmann::json(a) : nlohmann::json(nullptr);
 }
 }  // namespace
 
@@ -83,6 +204,14 @@ int main(int argc, char** argv)
   args.option("class-map", "MAP", "rename the ground-truth classes first: 'office=room,...'");
   args.flag("json", "print one JSON object instead of the tables");
   args.option("json-out", "FILE", "also write the JSON object to FILE (atomically)");
+  args.flag("hmm",
+            "filter the labels of each sequence (--scans, --bag) in time order with the model's HMM (Rottmann et al. "
+            "Eq. 4, hard labels) and report raw and filtered accuracy with significance tests");
+  args.flag("hmm-soft", "like --hmm, but the reported filter uses the classifier's probabilities as a soft label");
+  args.option("move-threshold", "M",
+              "odometry step (m, from the JSONL odom, else pose) above which the action is MOVE (default: the "
+              "model's)");
+  args.option("move-threshold-rad", "RAD", "turn (rad) above which the action is MOVE (default: the model's)");
   int code = 0;
   if (!args.parse(argc, argv, &code))
   {
@@ -121,8 +250,36 @@ int main(int argc, char** argv)
     return bad("--samples must be >= 1");
   }
 
+  FilterSettings filter;
+  filter.enabled = args.has("hmm") || args.has("hmm-soft");
+  const bool soft_reported = args.has("hmm-soft");
+  if (filter.enabled)
+  {
+    if (!clf.model().hmm)
+    {
+      return bad(args.get("model") +
+                 ": the model has no hmm section (retrain with train --hmm-runs > 0, e.g. "
+                 "re-run 'make models')");
+    }
+    if (!maps.empty())
+    {
+      return bad("--hmm filters time-ordered sequences (--scans, --bag); --maps draws independent poses");
+    }
+    filter.model = *clf.model().hmm;
+    for (const auto& opt : {std::make_pair("move-threshold", &filter.model.move_threshold_m),
+                            std::make_pair("move-threshold-rad", &filter.model.move_threshold_rad)})
+    {
+      if (!args.get(opt.first).empty() && (!args.getDouble(opt.first, opt.second) || !(*opt.second >= 0)))
+      {
+        return bad(std::string("--") + opt.first + " must be a number >= 0");
+      }
+    }
+  }
+
   Counter c;
   c.matrix = ConfusionMatrix(clf.classes());
+  c.hard = ConfusionMatrix(clf.classes());
+  c.soft = ConfusionMatrix(clf.classes());
   for (const auto& path : scan_files)
   {
     ScanSequence seq;
@@ -130,10 +287,12 @@ int main(int argc, char** argv)
     {
       return bad(err);
     }
+    std::vector<SequenceItem> items;
     for (const auto& e : seq.entries)
     {
-      evaluateScan(clf, class_map, e.scan, e.label, &c);
+      items.push_back({&e.scan, e.label, e.odom, e.pose});
     }
+    evaluateSequence(clf, class_map, filter, items, &c);
   }
   for (const auto& path : bags)
   {
@@ -142,10 +301,12 @@ int main(int argc, char** argv)
     {
       return bad(err);
     }
+    std::vector<SequenceItem> items;  // no odometry in the bag reader: every step is MOVE
     for (const auto& s : scans)
     {
-      evaluateScan(clf, class_map, s.scan, s.label, &c);
+      items.push_back({&s.scan, s.label, std::nullopt, std::nullopt});
     }
+    evaluateSequence(clf, class_map, filter, items, &c);
   }
   for (std::size_t m = 0; m < maps.size(); ++m)
   {
@@ -169,14 +330,43 @@ int main(int argc, char** argv)
     }
     for (const auto& s : sim_samples)
     {
-      evaluateScan(clf, class_map, s.scan, s.class_name, &c);
+      PlaceEstimate est;
+      evaluateScan(clf, class_map, s.scan, s.class_name, &c, &est);
     }
   }
 
-  nlohmann::json j = nlohmann::json::parse(toJson(c.matrix));
+  // The filtered labels are of the same scans: the same ones are left out.
+  for (ConfusionMatrix* m : {&c.hard, &c.soft})
+  {
+    m->addSkippedUnlabelled(c.matrix.skippedUnlabelled());
+    m->addSkippedUnknownClass(c.matrix.skippedUnknownClass());
+  }
+  // The reported matrix: the filtered one with --hmm (hard) / --hmm-soft, else the raw one.
+  const ConfusionMatrix& reported = !filter.enabled ? c.matrix : (soft_reported ? c.soft : c.hard);
+  nlohmann::json j = nlohmann::json::parse(toJson(reported));
   j["skipped"]["invalid_scan"] = c.invalid;
   j["model"] = args.get("model");
   j["predicted_on_unlabelled"] = c.predicted_unlabelled;
+  if (filter.enabled)
+  {
+    j["raw_accuracy"] = accuracyOrNull(c.matrix);
+    j["filtered_accuracy"] = accuracyOrNull(reported);
+    j["significance"] = significanceJson(c.raw_correct, soft_reported ? c.soft_correct : c.hard_correct);
+    nlohmann::json h;
+    h["reported"] = soft_reported ? "soft" : "hard";
+    h["move_threshold_m"] = filter.model.move_threshold_m;
+    h["move_threshold_rad"] = filter.model.move_threshold_rad;
+    h["steps_move"] = c.moves;
+    h["steps_stay"] = c.stays;
+    h["raw_confusion"] = nlohmann::json::parse(toJson(c.matrix))["confusion"];
+    h["hard"]["accuracy"] = accuracyOrNull(c.hard);
+    h["hard"]["confusion"] = nlohmann::json::parse(toJson(c.hard))["confusion"];
+    h["hard"]["significance"] = significanceJson(c.raw_correct, c.hard_correct);
+    h["soft"]["accuracy"] = accuracyOrNull(c.soft);
+    h["soft"]["confusion"] = nlohmann::json::parse(toJson(c.soft))["confusion"];
+    h["soft"]["significance"] = significanceJson(c.raw_correct, c.soft_correct);
+    j["hmm"] = h;
+  }
   const std::string json_text = j.dump(2) + "\n";
   if (args.has("json-out") && !writeFileAtomic(args.get("json-out"), json_text, &err))
   {
@@ -189,7 +379,32 @@ int main(int argc, char** argv)
   }
   else
   {
+    if (filter.enabled)
+    {
+      std::cout << "raw (single scans):\n";
+    }
     printTable(c.matrix, std::cout);
+    if (filter.enabled)
+    {
+      std::cout << "\nHMM-filtered (" << (soft_reported ? "soft" : "hard") << " labels):\n";
+      printTable(reported, std::cout);
+      std::cout << "\n";
+      const auto line = [&c](const char* name, const ConfusionMatrix& m, const std::vector<uint8_t>& correct)
+      {
+        const nlohmann::json sig = significanceJson(c.raw_correct, correct);
+        std::cout << std::fixed << std::setprecision(2) << name << ": raw " << 100.0 * c.matrix.accuracy()
+                  << " % -> filtered " << 100.0 * m.accuracy() << " % on " << m.total() << " scans; McNemar chi2 "
+                  << sig["mcnemar"]["statistic"].get<double>() << " p = " << std::scientific << std::setprecision(3)
+                  << sig["mcnemar"]["p_value"].get<double>() << " (raw only right "
+                  << sig["mcnemar"]["raw_only_correct"].get<std::size_t>() << ", filtered only right "
+                  << sig["mcnemar"]["filtered_only_correct"].get<std::size_t>()
+                  << "); t test p = " << sig["t_test"]["p_value"].get<double>() << std::defaultfloat << "\n";
+      };
+      line("hmm hard", c.hard, c.hard_correct);
+      line("hmm soft", c.soft, c.soft_correct);
+      std::cout << "steps: " << c.moves << " MOVE, " << c.stays << " STAY (thresholds " << filter.model.move_threshold_m
+                << " m, " << filter.model.move_threshold_rad << " rad)\n";
+    }
     std::cout << "skipped: " << c.matrix.skippedUnlabelled() << " unlabelled, " << c.matrix.skippedUnknownClass()
               << " of classes the model lacks, " << c.invalid << " without a valid beam\n";
     if (!c.predicted_unlabelled.empty())

@@ -10,6 +10,8 @@
 
 #include "semantic_places/core/atomic_file.h"
 #include "semantic_places/core/decision_list.h"
+#include "semantic_places/core/hmm_filter.h"
+#include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/place_model.h"
 #include "semantic_places/core/scan_sequence.h"
@@ -87,6 +89,19 @@ int main(int argc, char** argv)
   args.option("dump-features", "F.csv",
               "also write the examples as CSV (a 'label' column, then one column per feature), e.g. for "
               "bench_boosting --csv");
+  args.option("hmm-runs", "N",
+              "HMM (Rottmann Eq. 4) MOVE transitions: simulated 20-50 cm forward steps per map from random free "
+              "labelled poses (the paper: 1,000); 0 = no hmm section. Needs --maps",
+              "1000");
+  args.option("hmm-step", "MIN,MAX", "length of the simulated MOVE steps, metres", "0.2,0.5");
+  args.option("hmm-observation-samples", "N",
+              "fresh scans simulated on the maps (same settings, another seed) whose confusion gives P(z | xi)",
+              "10000");
+  args.option("hmm-pseudocount", "C", "Laplace pseudocount added to every cell of the counted matrices", "1");
+  args.option("hmm-stay-leak", "P", "STAY transition: 1 - P on the diagonal, P / (K - 1) elsewhere", "0.01");
+  args.option("move-threshold", "M", "odometry step (m) above which the filter uses MOVE (stored in the model)",
+              "0.05");
+  args.option("move-threshold-rad", "RAD", "odometry turn (rad) above which the filter uses MOVE", "0.05");
   args.option("note", "TEXT", "free text recorded in the model's training section (e.g. how the maps were made)");
   int code = 0;
   if (!args.parse(argc, argv, &code))
@@ -373,6 +388,137 @@ int main(int argc, char** argv)
       {"exclude_features", args.get("exclude-features")},
       {"validation_accuracy", va.str()},
   };
+  // The HMM (Rottmann et al. 2005, Eq. 4): P(z | xi) and P(xi_t | xi_{t-1}, MOVE) estimated on the maps.
+  long long hmm_runs = 0, hmm_obs = 0;
+  double pseudocount = 0, leak = 0, move_m = 0, move_rad = 0;
+  if (!args.getInt("hmm-runs", &hmm_runs) || !args.getInt("hmm-observation-samples", &hmm_obs) ||
+      !args.getDouble("hmm-pseudocount", &pseudocount) || !args.getDouble("hmm-stay-leak", &leak) ||
+      !args.getDouble("move-threshold", &move_m) || !args.getDouble("move-threshold-rad", &move_rad))
+  {
+    return tools::EXIT_BAD_INPUT;
+  }
+  TransitionSimulation tsim;
+  {
+    const auto steps = tools::splitList(args.get("hmm-step"));
+    std::size_t ua = 0, ub = 0;
+    bool ok = steps.size() == 2;
+    try
+    {
+      if (ok)
+      {
+        tsim.min_step = std::stod(steps[0], &ua);
+        tsim.max_step = std::stod(steps[1], &ub);
+        ok = ua == steps[0].size() && ub == steps[1].size();
+      }
+    }
+    catch (const std::exception&)
+    {
+      ok = false;
+    }
+    if (!ok || !(tsim.min_step >= 0 && tsim.max_step >= tsim.min_step))
+    {
+      return bad("--hmm-step wants MIN,MAX in metres with 0 <= MIN <= MAX, not '" + args.get("hmm-step") + "'");
+    }
+  }
+  if (hmm_runs < 0 || hmm_obs < 1 || !(pseudocount >= 0) || !(leak >= 0 && leak < 1) || !(move_m >= 0) ||
+      !(move_rad >= 0))
+  {
+    return bad(
+        "out of range: need hmm-runs >= 0, hmm-observation-samples >= 1, hmm-pseudocount >= 0, 0 <= hmm-stay-leak "
+        "< 1, move thresholds >= 0");
+  }
+  if (hmm_runs > 0 && maps.empty())
+  {
+    std::cout << "train: no --maps: the model gets no hmm section (its transitions are simulated on maps)\n";
+  }
+  else if (hmm_runs > 0)
+  {
+    const std::size_t k = model.classes.size();
+    const auto t2 = std::chrono::steady_clock::now();
+    // Observation model: the confusion of the trained list on fresh simulated scans (same maps and settings,
+    // another seed), i.e. held-out data from the training distribution; the validation rows of train() are internal.
+    Dataset fresh;
+    fresh.class_names = model.classes;
+    MapSamplingSettings obs_settings = settings;
+    obs_settings.samples = static_cast<std::size_t>(hmm_obs);
+    SkipCounts obs_skipped;
+    const uint64_t obs_seed = static_cast<uint64_t>(seed) + 0x9E3779B97F4A7C15ULL;
+    if (!datasetFromMaps(maps, class_map, obs_settings, extractor, policy, obs_seed, &fresh, &obs_skipped, &err))
+    {
+      return bad("hmm observation scans: " + err);
+    }
+    std::vector<double> confusion(k * k, 0.0);
+    for (std::size_t i = 0; i < fresh.size(); ++i)
+    {
+      const int truth = fresh.labels[i];
+      const int predicted = model.classifier.classify(fresh.row(i));
+      if (truth >= 0 && predicted >= 0 && static_cast<std::size_t>(truth) < k &&
+          static_cast<std::size_t>(predicted) < k)
+      {
+        confusion[static_cast<std::size_t>(truth) * k + static_cast<std::size_t>(predicted)] += 1.0;
+      }
+    }
+    // MOVE: tsim.runs forward steps per map, class -> class after the class map.
+    tsim.runs = static_cast<std::size_t>(hmm_runs);
+    tsim.robot_radius = radius;
+    std::vector<double> moves(k * k, 0.0);
+    for (std::size_t m = 0; m < maps.size(); ++m)
+    {
+      LabelledMap map;
+      ScanSimulator sim;
+      if (!LabelledMap::load(maps[m], &map, &err) || !sim.setup(map, settings.sensor, &err))
+      {
+        return bad(maps[m] + ": " + err);
+      }
+      std::mt19937_64 rng(static_cast<uint64_t>(seed) * 1000003ULL + 7919ULL * m + 17ULL);
+      std::vector<double> counts(k * k, 0.0);
+      if (!simulateMoveTransitions(map, sim, class_map, model.classes, tsim, &rng, &counts, &err))
+      {
+        std::cout << "  " << maps[m] << ": no transitions (" << err << ")\n";
+        continue;
+      }
+      for (std::size_t c = 0; c < counts.size(); ++c)
+      {
+        moves[c] += counts[c];
+      }
+    }
+    HmmModel h;
+    h.classes = model.classes;
+    h.observation = rowNormalised(confusion, k, pseudocount);
+    h.transition_move = rowNormalised(moves, k, pseudocount);
+    h.transition_stay = stayTransition(k, leak);
+    h.move_threshold_m = move_m;
+    h.move_threshold_rad = move_rad;
+    if (!h.validate(&err))
+    {
+      return bad("hmm: " + err);
+    }
+    const auto countsText = [k](const std::vector<double>& c)
+    {
+      std::ostringstream t;
+      for (std::size_t i = 0; i < c.size(); ++i)
+      {
+        t << (i == 0 ? "" : (i % k == 0 ? "; " : " ")) << static_cast<long long>(c[i]);
+      }
+      return t.str();
+    };
+    model.hmm = h;
+    model.hmm_notes = {
+        {"observation", "confusion of the decision list on " + std::to_string(fresh.size()) +
+                            " fresh scans simulated on the training maps (seed " + std::to_string(obs_seed) +
+                            "), rows truth, + pseudocount per cell, row-normalised"},
+        {"observation_counts", countsText(confusion)},
+        {"transition_move", std::to_string(hmm_runs) + " simulated forward steps of " + args.get("hmm-step") +
+                                " m per map from uniform free labelled poses with clearance >= robot radius, "
+                                "collision-free, + pseudocount per cell, row-normalised"},
+        {"transition_move_counts", countsText(moves)},
+        {"transition_stay", "identity with leak " + args.get("hmm-stay-leak") + " spread evenly"},
+        {"pseudocount", args.get("hmm-pseudocount")},
+    };
+    std::cout << "train: hmm estimated in " << std::setprecision(1) << secondsSince(t2) << " s: observation from "
+              << fresh.size() << " fresh scans, MOVE from " << countsText(moves) << " (rows " << joined(model.classes)
+              << ")\n";
+  }
   if (!savePlaceModel(args.get("out"), model, &err))
   {
     std::cerr << "train: error: " << err << "\n";

@@ -29,6 +29,14 @@
  *       stumps:                          # F(x) = sum alpha h(x), in this order
  *         - {feature: 3, name: area, kind: threshold, polarity: 1, theta: 2.5, alpha: 0.4}
  *         - {feature: 7, name: n_monitors, kind: interval, polarity: -1, theta_lo: 0.5, theta_hi: 2.5, alpha: 0.2}
+ * hmm:                                   # optional (hmm_filter.h, Rottmann et al. Eq. 4); files without it load
+ *   classes: [corridor, doorway, room]   # must equal classes
+ *   move_threshold_m: 0.05               # odometry step (m) above which the action is MOVE
+ *   move_threshold_rad: 0.05             # rad
+ *   observation: [[0.9, 0.05, 0.05], ...]      # K rows of K, P(z = j | xi = i), rows sum to 1 (within 1e-6)
+ *   transition_move: [[0.95, 0.04, 0.01], ...] # P(xi_t = j | xi_{t-1} = i, MOVE)
+ *   transition_stay: [[0.99, 0.005, 0.005], ...]
+ *   notes: {observation: "...", ...}     # optional free key/values (how the matrices were estimated)
  * @endcode
  * threshold: h = +1 if p f < p theta, else -1 (Rottmann et al. 2005, Eq. 1); interval: h = p if
  * theta_lo < f < theta_hi, else -p (Eq. 2). Floating-point numbers are written in the shortest form that reads back
@@ -37,11 +45,13 @@
 #ifndef SEMANTIC_PLACES_CORE_PLACE_MODEL_H
 #define SEMANTIC_PLACES_CORE_PLACE_MODEL_H
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "semantic_places/core/decision_list.h"
+#include "semantic_places/core/hmm_filter.h"
 
 namespace semantic_places
 {
@@ -62,6 +72,8 @@ struct PlaceModel
   std::vector<std::pair<std::string, std::string>> scanner;    ///< free key/values the caller fills
   std::vector<std::pair<std::string, std::string>> training;   ///< free key/values: data, seed, sizes, accuracy
   DecisionList classifier;
+  std::optional<HmmModel> hmm;                                 ///< the temporal filter's model, when estimated
+  std::vector<std::pair<std::string, std::string>> hmm_notes;  ///< free key/values of hmm.notes (provenance)
 };
 
 /**

@@ -1,0 +1,345 @@
+/**
+ * @file hmm_filter.cpp
+ * @brief HMM filter of the place label (Rottmann et al. 2005, Eq. 4) and the estimation of its transition model.
+ */
+#include "semantic_places/core/hmm_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "semantic_places/core/class_map.h"
+#include "semantic_places/core/labelled_map.h"
+#include "semantic_places/core/scan_simulator.h"
+
+namespace semantic_places
+{
+namespace
+{
+void setError(std::string* error, const std::string& text)
+{
+  if (error != nullptr)
+  {
+    *error = text;
+  }
+}
+
+bool checkStochastic(const std::vector<double>& m, std::size_t k, const char* name, std::string* error)
+{
+  if (m.size() != k * k)
+  {
+    setError(error, std::string(name) + " has " + std::to_string(m.size()) + " entries, " + std::to_string(k) +
+                        " classes need " + std::to_string(k * k));
+    return false;
+  }
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      const double v = m[i * k + j];
+      if (!std::isfinite(v) || v < 0.0)
+      {
+        std::ostringstream s;
+        s << name << " row " << i << " column " << j << " is " << v << ", not a probability";
+        setError(error, s.str());
+        return false;
+      }
+      sum += v;
+    }
+    if (std::abs(sum - 1.0) > HMM_ROW_SUM_TOLERANCE)
+    {
+      std::ostringstream s;
+      s.precision(10);
+      s << name << " row " << i << " sums to " << sum << ", not 1";
+      setError(error, s.str());
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+bool HmmModel::validate(std::string* error) const
+{
+  const std::size_t k = size();
+  if (k < 2)
+  {
+    setError(error, "needs at least 2 classes, has " + std::to_string(k));
+    return false;
+  }
+  std::set<std::string> unique;
+  for (const std::string& c : classes)
+  {
+    if (c.empty() || !unique.insert(c).second)
+    {
+      setError(error, "class '" + c + "' is empty or repeated");
+      return false;
+    }
+  }
+  if (!checkStochastic(observation, k, "observation", error) ||
+      !checkStochastic(transition_move, k, "transition_move", error) ||
+      !checkStochastic(transition_stay, k, "transition_stay", error))
+  {
+    return false;
+  }
+  if (!std::isfinite(move_threshold_m) || move_threshold_m < 0.0 || !std::isfinite(move_threshold_rad) ||
+      move_threshold_rad < 0.0)
+  {
+    setError(error, "move thresholds must be finite and >= 0");
+    return false;
+  }
+  return true;
+}
+
+HmmFilter::HmmFilter(const HmmModel& model) : model_(model)
+{
+  const std::size_t k = model_.size();
+  valid_ = k >= 2 && model_.observation.size() == k * k && model_.transition_move.size() == k * k &&
+           model_.transition_stay.size() == k * k;
+  reset();
+}
+
+void HmmFilter::reset()
+{
+  if (!valid_)
+  {
+    belief_.clear();
+    return;
+  }
+  const std::size_t k = model_.size();
+  belief_.assign(k, 1.0 / static_cast<double>(k));
+  predicted_.assign(k, 0.0);
+}
+
+void HmmFilter::predict(HmmAction action)
+{
+  // Eq. 4, the sum: predicted(j) = sum_i P(xi_t = j | xi_{t-1} = i, u) Bel(i).
+  const std::vector<double>& t = action == HmmAction::MOVE ? model_.transition_move : model_.transition_stay;
+  const std::size_t k = model_.size();
+  std::fill(predicted_.begin(), predicted_.end(), 0.0);
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      predicted_[j] += t[i * k + j] * belief_[i];
+    }
+  }
+}
+
+void HmmFilter::correct(const std::vector<double>& likelihood)
+{
+  // Eq. 4: Bel(j) = alpha P(z | j) predicted(j); both factors floored so that no state dies out, then alpha.
+  const std::size_t k = model_.size();
+  double sum = 0.0;
+  for (std::size_t j = 0; j < k; ++j)
+  {
+    const double l = std::isfinite(likelihood[j]) ? std::max(likelihood[j], HMM_PROBABILITY_FLOOR) : 1.0;
+    const double p = std::isfinite(predicted_[j]) ? std::max(predicted_[j], HMM_PROBABILITY_FLOOR) : 1.0;
+    belief_[j] = l * p;
+    sum += belief_[j];
+  }
+  if (!(sum > 0.0) || !std::isfinite(sum))
+  {
+    reset();
+    return;
+  }
+  for (double& b : belief_)
+  {
+    b /= sum;
+  }
+}
+
+void HmmFilter::update(HmmAction action, int observed_label)
+{
+  if (!valid_)
+  {
+    return;
+  }
+  const std::size_t k = model_.size();
+  predict(action);
+  std::vector<double> likelihood(k, 1.0);  // no observation: prediction only
+  if (observed_label >= 0 && static_cast<std::size_t>(observed_label) < k)
+  {
+    for (std::size_t i = 0; i < k; ++i)
+    {
+      likelihood[i] = model_.observation[i * k + static_cast<std::size_t>(observed_label)];
+    }
+  }
+  correct(likelihood);
+}
+
+void HmmFilter::updateSoft(HmmAction action, const double* probabilities)
+{
+  if (!valid_)
+  {
+    return;
+  }
+  const std::size_t k = model_.size();
+  predict(action);
+  std::vector<double> likelihood(k, 1.0);
+  if (probabilities != nullptr)
+  {
+    std::vector<double> p(k, 0.0);
+    double total = 0.0;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      p[j] = std::isfinite(probabilities[j]) && probabilities[j] > 0.0 ? probabilities[j] : 0.0;
+      total += p[j];
+    }
+    if (total > 0.0 && std::isfinite(total))
+    {
+      // likelihood(i) = sum_j P(z = j | xi = i) p_j (p normalised; alpha absorbs the scale anyway).
+      for (std::size_t i = 0; i < k; ++i)
+      {
+        double l = 0.0;
+        for (std::size_t j = 0; j < k; ++j)
+        {
+          l += model_.observation[i * k + j] * (p[j] / total);
+        }
+        likelihood[i] = l;
+      }
+    }
+  }
+  correct(likelihood);
+}
+
+int HmmFilter::mostLikely() const
+{
+  if (!valid_ || belief_.empty())
+  {
+    return -1;
+  }
+  return static_cast<int>(std::max_element(belief_.begin(), belief_.end()) - belief_.begin());
+}
+
+HmmAction actionFromMotion(double dx, double dy, double dtheta, const HmmModel& model)
+{
+  if (!std::isfinite(dx) || !std::isfinite(dy) || !std::isfinite(dtheta))
+  {
+    return HmmAction::MOVE;  // unknown motion: the robot may have moved
+  }
+  const double turn = std::abs(std::remainder(dtheta, 2.0 * M_PI));
+  return std::hypot(dx, dy) > model.move_threshold_m || turn > model.move_threshold_rad ? HmmAction::MOVE
+                                                                                        : HmmAction::STAY;
+}
+
+std::vector<double> rowNormalised(const std::vector<double>& counts, std::size_t k, double pseudocount)
+{
+  std::vector<double> out(k * k, 0.0);
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      sum += counts[i * k + j] + pseudocount;
+    }
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      out[i * k + j] = sum > 0.0 ? (counts[i * k + j] + pseudocount) / sum : 1.0 / static_cast<double>(k);
+    }
+  }
+  return out;
+}
+
+std::vector<double> stayTransition(std::size_t k, double leak)
+{
+  std::vector<double> out(k * k, k > 1 ? leak / static_cast<double>(k - 1) : 0.0);
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    out[i * k + i] = k > 1 ? 1.0 - leak : 1.0;
+  }
+  return out;
+}
+
+bool simulateMoveTransitions(const LabelledMap& map, const ScanSimulator& simulator, const ClassMap& class_map,
+                             const std::vector<std::string>& classes, const TransitionSimulation& settings,
+                             std::mt19937_64* rng, std::vector<double>* counts, std::string* error)
+{
+  const std::size_t k = classes.size();
+  if (counts->size() != k * k)
+  {
+    counts->assign(k * k, 0.0);
+  }
+  if (!simulator.ready() || !(settings.min_step >= 0.0) || !(settings.max_step >= settings.min_step))
+  {
+    setError(error, "simulator not set up or bad step range");
+    return false;
+  }
+  const auto classOf = [&](double x, double y) -> int
+  {
+    int col = 0, row = 0;
+    if (!map.worldToCell(x, y, &col, &row) || map.state(col, row) != CellState::FREE)
+    {
+      return -1;
+    }
+    const std::string& name = class_map.apply(map.className(col, row));
+    const auto it = std::find(classes.begin(), classes.end(), name);
+    return it == classes.end() ? -1 : static_cast<int>(it - classes.begin());
+  };
+  // Candidate start cells: FREE, of a target class, with the robot's clearance.
+  std::vector<std::pair<int, int>> cells;
+  for (int row = 0; row < map.height(); ++row)
+  {
+    for (int col = 0; col < map.width(); ++col)
+    {
+      double x = 0.0, y = 0.0;
+      map.cellToWorld(col, row, &x, &y);
+      const double c = simulator.clearance(x, y);
+      if (classOf(x, y) >= 0 && std::isfinite(c) && c >= settings.robot_radius)
+      {
+        cells.emplace_back(col, row);
+      }
+    }
+  }
+  if (cells.empty())
+  {
+    setError(error,
+             "no FREE labelled cell of the classes with clearance >= " + std::to_string(settings.robot_radius) + " m");
+    return false;
+  }
+  const double res = map.resolution();
+  const std::size_t max_tries = 100 * std::max<std::size_t>(settings.runs, 1);
+  std::size_t done = 0;
+  for (std::size_t tries = 0; done < settings.runs; ++tries)
+  {
+    if (tries >= max_tries)
+    {
+      setError(error, "only " + std::to_string(done) + " of " + std::to_string(settings.runs) +
+                          " collision-free steps in " + std::to_string(max_tries) + " tries");
+      return false;
+    }
+    // Draws per try, in order: cell, x and y offset in the cell, heading, distance.
+    const auto& cell = cells[uniformIndex(rng, cells.size())];
+    double cx = 0.0, cy = 0.0;
+    map.cellToWorld(cell.first, cell.second, &cx, &cy);
+    const double x0 = cx + (uniform01(rng) - 0.5) * res;
+    const double y0 = cy + (uniform01(rng) - 0.5) * res;
+    const double theta = -M_PI + 2.0 * M_PI * uniform01(rng);
+    const double d = settings.min_step + (settings.max_step - settings.min_step) * uniform01(rng);
+    const int from = classOf(x0, y0);
+    if (from < 0)
+    {
+      continue;
+    }
+    // Collision-free: the straight path is free and the end pose keeps the robot's clearance.
+    if (simulator.castRay(x0, y0, theta, d + 1e-6) <= d)
+    {
+      continue;
+    }
+    const double x1 = x0 + d * std::cos(theta);
+    const double y1 = y0 + d * std::sin(theta);
+    const double c1 = simulator.clearance(x1, y1);
+    const int to = classOf(x1, y1);
+    if (to < 0 || !std::isfinite(c1) || c1 < settings.robot_radius)
+    {
+      continue;
+    }
+    (*counts)[static_cast<std::size_t>(from) * k + static_cast<std::size_t>(to)] += 1.0;
+    ++done;
+  }
+  return true;
+}
+
+}  // namespace semantic_places

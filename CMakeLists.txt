@@ -10,15 +10,22 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Werror=uninitialized -Werror=maybe-uninitialized)
 
 find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs
+  diagnostic_updater
   geometry_msgs
   message_generation
   nav_msgs
+  nodelet
+  pluginlib
   rosbag
   roscpp
   rosgraph_msgs
   sensor_msgs
   std_msgs
+  std_srvs
+  tf2
   tf2_msgs
+  tf2_ros
 )
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc ml)
 find_package(yaml-cpp REQUIRED)
@@ -36,7 +43,8 @@ generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs rosbag roscpp rosgraph_msgs sensor_msgs std_msgs tf2_msgs
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet pluginlib rosbag
+    roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_msgs tf2_ros
 )
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -48,9 +56,11 @@ add_library(${PROJECT_NAME}_core SHARED
   src/core/class_map.cpp
   src/core/decision_list.cpp
   src/core/evaluation.cpp
+  src/core/hmm_filter.cpp
   src/core/labelled_map.cpp
   src/core/laser_features.cpp
   src/core/laser_scan.cpp
+  src/core/number_format.cpp
   src/core/place_classifier.cpp
   src/core/place_model.cpp
   src/core/polygon_approximation.cpp
@@ -79,6 +89,25 @@ target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIE
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---------------------------------------------------------------------------------------------------------------------
+# Nodelets (src/nodelets, one class per file; lookup names in nodelet_plugins.xml) and the nodes that load the same
+# classes in-process (src/nodes). --no-undefined: a missing symbol fails the link here, not the plugin load at run time.
+add_library(${PROJECT_NAME}_nodelets
+  src/nodelets/laser_features_nodelet.cpp
+  src/nodelets/place_classifier_nodelet.cpp
+)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+set(SEMANTIC_PLACES_NODES laser_features_node place_classifier_node)
+foreach(node ${SEMANTIC_PLACES_NODES})
+  add_executable(${node} src/nodes/${node}.cpp)
+  target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${node} ${catkin_LIBRARIES})
+  add_dependencies(${node} ${PROJECT_NAME}_nodelets)
+endforeach()
+
+# ---------------------------------------------------------------------------------------------------------------------
 # Tools: `rosrun semantic_places <tool> --help`.
 add_library(${PROJECT_NAME}_tool_common STATIC src/tools/tool_common.cpp)
 # Where the tools find the package's config files: the source tree (devel space), then the install space.
@@ -104,7 +133,7 @@ foreach(bench ${SEMANTIC_PLACES_BENCHMARKS})
 endforeach()
 
 # ---------------------------------------------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -112,10 +141,16 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
 install(TARGETS ${SEMANTIC_PLACES_BENCHMARKS} ${SEMANTIC_PLACES_TOOLS}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+install(TARGETS ${SEMANTIC_PLACES_NODES}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
-install(DIRECTORY config models
+install(DIRECTORY config launch models
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+install(FILES nodelet_plugins.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
@@ -127,6 +162,7 @@ if(CATKIN_ENABLE_TESTING)
     test_class_map
     test_decision_list
     test_evaluation
+    test_hmm_filter
     test_labelled_map
     test_laser_features
     test_laser_scan
@@ -145,7 +181,18 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   find_package(rostest REQUIRED)
   add_rostest(test/rostest/bag_playback.test)
+  # The nodelets on the shipped bag (rates, topics, online == offline) and on bad scans. Own main() (ros::init).
+  add_rostest_gtest(test_place_accuracy test/rostest/place_classification.test test/ros/test_place_accuracy.cpp)
+  target_include_directories(test_place_accuracy SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_place_accuracy ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  add_dependencies(test_place_accuracy ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets)
+  add_rostest(test/rostest/place_classification_4x.test DEPENDENCIES test_place_accuracy)
+  add_rostest_gtest(test_bad_input test/rostest/bad_input.test test/ros/test_bad_input.cpp)
+  target_include_directories(test_bad_input SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_bad_input ${catkin_LIBRARIES})
+  add_dependencies(test_bad_input ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets)
   find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
   roslaunch_add_file_check(test/rostest)
   catkin_add_gtest(test_bag_reader test/unit/test_bag_reader.cpp)
   target_include_directories(test_bag_reader SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

@@ -14,14 +14,21 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
   <depend>rosgraph_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>tf2</depend>
   <depend>tf2_msgs</depend>
+  <depend>tf2_ros</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json3-dev</depend>
@@ -31,6 +38,9 @@
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
 
+  <exec_depend>rviz</exec_depend>
+
   <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

@@ -147,7 +147,7 @@ install(TARGETS ${SEMANTIC_PLACES_NODES}
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
 )
-install(DIRECTORY config launch models
+install(DIRECTORY config launch models rviz
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 install(FILES nodelet_plugins.xml

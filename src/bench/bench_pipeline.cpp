@@ -1,12 +1,10 @@
 // bench_pipeline: the whole per-scan cost with a real model: beam rules + features + decision list, and the decision
 // list alone, on the real Intel scans (when ../shared/data is present) or on scans of a generated building.
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
@@ -80,15 +78,12 @@ int main(int argc, char** argv)
     World world;
     LabelledMap map;
     ScanSimulator sim;
-    char dir_template[] = "/tmp/bench_pipeline_XXXXXX";
-    const char* dir = mkdtemp(dir_template);
-    if (dir == nullptr || !generateWorld(WorldConfig(), 1, &world, &err) || !writeWorld(world, dir, &err) ||
-        !LabelledMap::load(std::string(dir) + "/map.yaml", &map, &err) || !sim.setup(map, clf.scanner(), &err))
+    if (!generateWorld(WorldConfig(), 1, &world, &err) || !worldToLabelledMap(world, &map, &err) ||
+        !sim.setup(map, clf.scanner(), &err))
     {
       std::fprintf(stderr, "bench_pipeline: %s\n", err.c_str());
       return 1;
     }
-    std::filesystem::remove_all(dir);  // the map is in memory now
     std::mt19937_64 rng(1);
     std::vector<SimulatedSample> samples;
     SamplingOptions options;

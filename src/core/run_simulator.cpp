@@ -1610,20 +1610,7 @@ bool RunSimulator::setup(const World& world, const RunConfig& config, std::strin
   }
   config_ = config;
   world_ = world;
-  cv::Mat states(world.occupancy.size(), CV_8UC1);
-  for (int r = 0; r < states.rows; ++r)
-  {
-    const uint8_t* occ = world.occupancy.ptr<uint8_t>(r);
-    uint8_t* st = states.ptr<uint8_t>(r);
-    for (int c = 0; c < states.cols; ++c)
-    {
-      st[c] = static_cast<uint8_t>(occ[c] == OCCUPANCY_FREE
-                                       ? CellState::FREE
-                                       : (occ[c] == OCCUPANCY_OCCUPIED ? CellState::OCCUPIED : CellState::UNKNOWN));
-    }
-  }
-  if (!LabelledMap::create(states, world.labels, world.resolution, world.origin_x, world.origin_y, 0.0, world.classes,
-                           &map_, err))
+  if (!worldToLabelledMap(world, &map_, err))
   {
     return false;
   }

@@ -306,16 +306,13 @@ cv::Mat renderWorldPreview(const World& world)
   return img;
 }
 
-bool writeWorld(const World& world, const std::string& dir, std::string* error)
+bool worldToLabelledMap(const World& world, LabelledMap* map, std::string* error)
 {
-  std::string local;
-  std::string* err = error != nullptr ? error : &local;
   if (world.occupancy.empty() || world.occupancy.size() != world.labels.size())
   {
-    *err = dir + ": cannot write an empty world";
+    *error = "the world is empty or its label grid has another size";
     return false;
   }
-  // LabelledMap takes CellState values.
   cv::Mat states(world.occupancy.size(), CV_8UC1);
   for (int r = 0; r < states.rows; ++r)
   {
@@ -328,9 +325,21 @@ bool writeWorld(const World& world, const std::string& dir, std::string* error)
                                        : (occ[c] == OCCUPANCY_OCCUPIED ? CellState::OCCUPIED : CellState::UNKNOWN));
     }
   }
+  return LabelledMap::create(states, world.labels, world.resolution, world.origin_x, world.origin_y, 0.0, world.classes,
+                             map, error);
+}
+
+bool writeWorld(const World& world, const std::string& dir, std::string* error)
+{
+  std::string local;
+  std::string* err = error != nullptr ? error : &local;
+  if (world.occupancy.empty() || world.occupancy.size() != world.labels.size())
+  {
+    *err = dir + ": cannot write an empty world";
+    return false;
+  }
   LabelledMap map;
-  if (!LabelledMap::create(states, world.labels, world.resolution, world.origin_x, world.origin_y, 0.0, world.classes,
-                           &map, err))
+  if (!worldToLabelledMap(world, &map, err))
   {
     *err = dir + ": " + *err;
     return false;

@@ -34,6 +34,8 @@
 #include <string>
 #include <vector>
 
+#include "semantic_places/core/labelled_map.h"
+
 namespace semantic_places
 {
 /// Occupancy values of World::occupancy (map_saver's trinary values).
@@ -320,6 +322,12 @@ bool generateWorld(const WorldConfig& config, uint64_t seed, World* world, std::
 
 /// As above; throws std::invalid_argument with the reason on failure.
 World generateWorld(const WorldConfig& config, uint64_t seed);
+
+/**
+ * The world's occupancy and labels as a LabelledMap (occupancy values mapped to CellState), e.g. to ray-cast in it
+ * without writing files. False with a reason in *error for an empty or inconsistent world.
+ */
+bool worldToLabelledMap(const World& world, LabelledMap* map, std::string* error);
 
 /**
  * Writes dir/map.yaml (with the labels section), map.png, labels.png (via LabelledMap), objects.yaml, doors.yaml,

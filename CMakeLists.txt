@@ -26,6 +26,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2
   tf2_msgs
   tf2_ros
+  visualization_msgs
 )
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs imgproc ml)
 find_package(yaml-cpp REQUIRED)
@@ -44,7 +45,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet pluginlib rosbag
-    roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_msgs tf2_ros
+    roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_msgs tf2_ros visualization_msgs
 )
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -187,6 +188,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_place_accuracy ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(test_place_accuracy ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets)
   add_rostest(test/rostest/place_classification_4x.test DEPENDENCIES test_place_accuracy)
+  # rviz with rviz/semantic_places.rviz under Xvfb on the bag: the place_markers colours are on the screenshot.
+  add_rostest(test/rostest/rviz_markers.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
   add_rostest_gtest(test_bad_input test/rostest/bad_input.test test/ros/test_bad_input.cpp)
   target_include_directories(test_bad_input SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bad_input ${catkin_LIBRARIES})

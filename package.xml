@@ -29,6 +29,7 @@
   <depend>tf2</depend>
   <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
+  <depend>visualization_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json3-dev</depend>

@@ -30,3 +30,15 @@ max_rate: 100.0
 # Diagnostics: each place message's stamp (the scan's) may be at most max_delay behind the clock (scan -> place
 # delay, transport included). Unit: s. Finite and > 0. Default: 0.2
 max_delay: 0.2
+
+# Markers on `place_markers` (visualization_msgs/MarkerArray, built and published only while someone subscribes;
+# rviz/semantic_places.rviz shows them): the filtered label and its probability ("corridor 87%") as text 1 m above
+# base_frame, and the path of base_frame in odom_frame as POINTS coloured by the filtered label at each point.
+# Fixed palette: corridor yellow (1, 0.85, 0), doorway magenta (1, 0, 1), room and office blue (0.1, 0.4, 1),
+# kitchen green (0, 0.8, 0.2), toilet cyan (0, 0.8, 0.8), lab purple (0.55, 0.25, 0.85), meeting brown
+# (0.6, 0.4, 0.2), printer white, unknown label or other class names grey (0.5, 0.5, 0.5).
+# The path records a point after each path_spacing of travel (odom_frame -> base_frame in tf), subscribed or not,
+# and keeps the newest path_max_points. Unit: points. >= 1. Default: 5000
+path_max_points: 5000
+# Unit: m. Finite and >= 0. Default: 0.1
+path_spacing: 0.1

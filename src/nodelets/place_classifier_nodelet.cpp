@@ -1,6 +1,8 @@
 // semantic_places/PlaceClassifier: `scan` (sensor_msgs/LaserScan, ~use_scan true) or `features`
 // (semantic_places/LaserFeatures) -> `place` (semantic_places/PlaceClassification), with the HMM filter of Rottmann
 // et al. 2005 (Eq. 4) when the model has an hmm section; MOVE/STAY from the odom_frame -> base_frame motion in tf.
+// `place_markers` (visualization_msgs/MarkerArray, published only while subscribed): the filtered label and its
+// probability as text above base_frame, and the robot's path in odom_frame coloured by the label at each point.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -12,14 +14,19 @@
 #include <semantic_places/core/place_classifier.h>
 #include <semantic_places/ros/scan_conversion.h>
 #include <sensor_msgs/LaserScan.h>
+#include <std_msgs/ColorRGBA.h>
 #include <std_srvs/Empty.h>
 #include <tf2/exceptions.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/Marker.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -29,6 +36,46 @@
 
 namespace semantic_places
 {
+namespace
+{
+/// The fixed marker palette (documented in config/place_classifier.yaml): the colour of a class name, grey for
+/// an unknown label or a name outside the palette.
+std_msgs::ColorRGBA classColour(const std::string& name)
+{
+  struct Entry
+  {
+    const char* name;
+    float r, g, b;
+  };
+  static const Entry kPalette[] = {
+      {"corridor", 1.0f, 0.85f, 0.0f},  // yellow
+      {"doorway", 1.0f, 0.0f, 1.0f},    // magenta
+      {"room", 0.1f, 0.4f, 1.0f},       // blue
+      {"office", 0.1f, 0.4f, 1.0f},     // blue, like room (the usual class map office=room)
+      {"kitchen", 0.0f, 0.8f, 0.2f},    // green
+      {"toilet", 0.0f, 0.8f, 0.8f},     // cyan
+      {"lab", 0.55f, 0.25f, 0.85f},     // purple
+      {"meeting", 0.6f, 0.4f, 0.2f},    // brown
+      {"printer", 1.0f, 1.0f, 1.0f},    // white
+  };
+  std_msgs::ColorRGBA c;
+  c.r = 0.5f;  // unknown: grey
+  c.g = 0.5f;
+  c.b = 0.5f;
+  c.a = 1.0f;
+  for (const Entry& e : kPalette)
+  {
+    if (name == e.name)
+    {
+      c.r = e.r;
+      c.g = e.g;
+      c.b = e.b;
+    }
+  }
+  return c;
+}
+}  // namespace
+
 class PlaceClassifierNodelet : public nodelet::Nodelet
 {
 private:
@@ -38,8 +85,12 @@ private:
   bool resetCb(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   /// Filters the estimate (or copies it when there is no HMM) and publishes the message for header.
   void publish(const std_msgs::Header& header, const PlaceEstimate& estimate);
-  /// MOVE/STAY from the odom_frame -> base_frame displacement since the previous update; MOVE without tf.
-  HmmAction actionAt(const ros::Time& stamp);
+  /// The odom_frame -> base_frame pose (x, y, yaw) at stamp, else the latest one; false without tf.
+  bool poseAt(const ros::Time& stamp, double* x, double* y, double* yaw);
+  /// MOVE/STAY from the odom_frame -> base_frame displacement since the previous update; MOVE without a pose.
+  HmmAction actionFrom(bool have_pose, double x, double y, double yaw);
+  /// Appends the pose to the path (every ~path_spacing of travel) and, with subscribers, publishes the markers.
+  void publishMarkers(const semantic_places::PlaceClassification& place, bool have_pose, double x, double y);
   /// Wall time spent on one input message, for the diagnostics.
   void recordProcessing(const ros::WallTime& start);
   /// Diagnostic task: processing time and skipped/refused inputs since the previous report.
@@ -65,6 +116,11 @@ private:
 
   ros::Subscriber sub_;
   ros::Publisher pub_;
+  ros::Publisher markers_pub_;
+  int path_max_points_ = 5000;
+  double path_spacing_ = 0.1;
+  std::deque<geometry_msgs::Point> path_points_;  ///< oldest first, at most path_max_points_
+  std::deque<std_msgs::ColorRGBA> path_colours_;  ///< the class colour of the filtered label at each point
   ros::ServiceServer reset_srv_;
   std::size_t skipped_ = 0;
   std::size_t refused_ = 0;
@@ -98,6 +154,14 @@ void PlaceClassifierNodelet::onInit()
   pnh.param("max_rate", max_rate_, max_rate_);
   double max_delay = 0.2;
   pnh.param("max_delay", max_delay, max_delay);
+  pnh.param("path_max_points", path_max_points_, path_max_points_);
+  pnh.param("path_spacing", path_spacing_, path_spacing_);
+  if (path_max_points_ < 1 || !std::isfinite(path_spacing_) || path_spacing_ < 0.0)
+  {
+    NODELET_FATAL("~path_max_points (%d) must be >= 1 and ~path_spacing (%g m) finite and >= 0; not subscribing",
+                  path_max_points_, path_spacing_);
+    return;
+  }
 
   if (!std::isfinite(min_rate_) || !std::isfinite(max_rate_) || min_rate_ < 0.0 || max_rate_ <= min_rate_)
   {
@@ -148,11 +212,21 @@ void PlaceClassifierNodelet::onInit()
     }
     use_hmm_ = true;
     filter_ = HmmFilter(*hmm);
+  }
+  // tf for the HMM's MOVE/STAY and for the path marker; without valid frames (only possible without HMM) no path.
+  if (!odom_frame_.empty() && !base_frame_.empty() && odom_frame_ != base_frame_)
+  {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
   }
+  else
+  {
+    NODELET_WARN("~odom_frame ('%s') and ~base_frame ('%s') are not two frames: no path in place_markers",
+                 odom_frame_.c_str(), base_frame_.c_str());
+  }
 
   pub_ = nh.advertise<semantic_places::PlaceClassification>("place", 10);
+  markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("place_markers", 2);
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   updater_->setHardwareID("none");
   place_diagnostic_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
@@ -266,8 +340,12 @@ bool PlaceClassifierNodelet::resetCb(std_srvs::Empty::Request& /*request*/, std_
   return true;
 }
 
-HmmAction PlaceClassifierNodelet::actionAt(const ros::Time& stamp)
+bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y, double* yaw)
 {
+  if (!tf_buffer_)
+  {
+    return false;
+  }
   geometry_msgs::TransformStamped t;
   try
   {
@@ -281,16 +359,25 @@ HmmAction PlaceClassifierNodelet::actionAt(const ros::Time& stamp)
     }
     catch (const tf2::TransformException& e)
     {
-      NODELET_WARN_THROTTLE(10.0, "no transform %s -> %s (%s): assuming MOVE", odom_frame_.c_str(), base_frame_.c_str(),
-                            e.what());
-      have_last_pose_ = false;
-      return HmmAction::MOVE;
+      NODELET_WARN_THROTTLE(10.0, "no transform %s -> %s (%s): MOVE for the HMM, no path point", odom_frame_.c_str(),
+                            base_frame_.c_str(), e.what());
+      return false;
     }
   }
   const geometry_msgs::Quaternion& q = t.transform.rotation;
-  const double x = t.transform.translation.x;
-  const double y = t.transform.translation.y;
-  const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  *x = t.transform.translation.x;
+  *y = t.transform.translation.y;
+  *yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  return true;
+}
+
+HmmAction PlaceClassifierNodelet::actionFrom(bool have_pose, double x, double y, double yaw)
+{
+  if (!have_pose)
+  {
+    have_last_pose_ = false;
+    return HmmAction::MOVE;
+  }
   HmmAction action = HmmAction::MOVE;  // no previous pose: the first update after start, reset or a tf gap
   if (have_last_pose_)
   {
@@ -311,10 +398,14 @@ void PlaceClassifierNodelet::publish(const std_msgs::Header& header, const Place
   out->class_names = classifier_.classes();
   out->probabilities.assign(estimate.probabilities.begin(), estimate.probabilities.end());
   out->raw_label = estimate.label;
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+  const bool have_pose = poseAt(header.stamp, &x, &y, &yaw);
   if (use_hmm_)
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
-    const HmmAction action = actionAt(header.stamp);
+    const HmmAction action = actionFrom(have_pose, x, y, yaw);
     if (hmm_use_probabilities_)
     {
       filter_.updateSoft(action, estimate.probabilities.data());
@@ -335,6 +426,75 @@ void PlaceClassifierNodelet::publish(const std_msgs::Header& header, const Place
       out->filtered_label >= 0 ? out->filtered_probabilities[static_cast<std::size_t>(out->filtered_label)] : 0.0f;
   pub_.publish(out);
   place_diagnostic_->tick(header.stamp);
+  publishMarkers(*out, have_pose, x, y);
+}
+
+void PlaceClassifierNodelet::publishMarkers(const semantic_places::PlaceClassification& place, bool have_pose, double x,
+                                            double y)
+{
+  const std::string name =
+      place.filtered_label >= 0 && static_cast<std::size_t>(place.filtered_label) < place.class_names.size()
+          ? place.class_names[static_cast<std::size_t>(place.filtered_label)]
+          : std::string("unknown");
+  const std_msgs::ColorRGBA colour = classColour(name);
+  // The path grows whether or not anyone listens, so an rviz started late still shows the whole run.
+  if (have_pose)
+  {
+    const bool far_enough =
+        path_points_.empty() || std::hypot(x - path_points_.back().x, y - path_points_.back().y) >= path_spacing_;
+    if (far_enough)
+    {
+      geometry_msgs::Point p;
+      p.x = x;
+      p.y = y;
+      p.z = 0.0;
+      path_points_.push_back(p);
+      path_colours_.push_back(colour);
+      while (path_points_.size() > static_cast<std::size_t>(path_max_points_))
+      {
+        path_points_.pop_front();
+        path_colours_.pop_front();
+      }
+    }
+  }
+  if (markers_pub_.getNumSubscribers() == 0)
+  {
+    return;  // lazy: no message built without subscribers
+  }
+  auto markers = boost::make_shared<visualization_msgs::MarkerArray>();
+  visualization_msgs::Marker text;
+  text.header.stamp = place.header.stamp;
+  text.header.frame_id = base_frame_;
+  text.ns = "place_label";
+  text.id = 0;
+  text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  text.action = visualization_msgs::Marker::ADD;
+  text.pose.position.z = 1.0;  // above the robot
+  text.pose.orientation.w = 1.0;
+  text.scale.z = 0.5;  // letter height, m
+  text.color = colour;
+  char label[96];
+  std::snprintf(label, sizeof(label), "%s %.0f%%", name.c_str(), 100.0 * static_cast<double>(place.confidence));
+  text.text = label;
+  markers->markers.push_back(text);
+  if (!path_points_.empty())
+  {
+    visualization_msgs::Marker path;
+    path.header.stamp = place.header.stamp;
+    path.header.frame_id = odom_frame_;
+    path.ns = "place_path";
+    path.id = 0;
+    path.type = visualization_msgs::Marker::POINTS;  // flat squares: the colours render unshaded
+    path.action = visualization_msgs::Marker::ADD;
+    path.pose.orientation.w = 1.0;
+    path.scale.x = 0.15;  // point width and height, m
+    path.scale.y = 0.15;
+    path.color.a = 1.0f;
+    path.points.assign(path_points_.begin(), path_points_.end());
+    path.colors.assign(path_colours_.begin(), path_colours_.end());
+    markers->markers.push_back(path);
+  }
+  markers_pub_.publish(markers);
 }
 
 }  // namespace semantic_places

@@ -10,12 +10,17 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -Werror=uninitialized -Werror=maybe-uninitialized)
 
 find_package(catkin REQUIRED COMPONENTS
+  cv_bridge
   diagnostic_msgs
   diagnostic_updater
   geometry_msgs
+  image_geometry
+  image_transport
+  map_msgs
   message_generation
   nav_msgs
   nodelet
+  pcl_conversions
   pluginlib
   rosbag
   roscpp
@@ -24,6 +29,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_msgs
   std_srvs
   tf2
+  tf2_geometry_msgs
   tf2_msgs
   tf2_ros
   visualization_msgs
@@ -39,13 +45,20 @@ add_message_files(FILES
   ObjectDetections.msg
   PlaceClassification.msg
 )
+# Messages of the door detector (issue 6): add_message_files(FILES ...) here.
+#   [doors messages]
+# Messages of the semantic fusion (issue 8): add_message_files / add_service_files here.
+#   [fusion messages]
+# Services of the localizer (issue 5), if any.
+#   [localization messages]
 generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet pluginlib rosbag
-    roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_msgs tf2_ros visualization_msgs
+  CATKIN_DEPENDS cv_bridge diagnostic_msgs diagnostic_updater geometry_msgs image_geometry image_transport map_msgs
+    message_runtime nav_msgs nodelet pcl_conversions pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
+    tf2 tf2_geometry_msgs tf2_msgs tf2_ros visualization_msgs
 )
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -132,6 +145,26 @@ foreach(bench ${SEMANTIC_PLACES_BENCHMARKS})
   add_executable(${bench} src/bench/${bench}.cpp)
   target_link_libraries(${bench} ${PROJECT_NAME}_core pthread)
 endforeach()
+
+# =====================================================================================================================
+# Semantic particle-filter localization (issue 5): ROS-free MRPT extension library, nodelet library, tools, tests.
+# [localization begin]
+# [localization end]
+
+# =====================================================================================================================
+# Kinect door detection (issue 6): ROS-free PCL detector library, nodelet library, tools, tests.
+# [doors begin]
+# [doors end]
+
+# =====================================================================================================================
+# Vision: object detectors and panoramic counts (issue 7): ROS-free library, nodelet library, tools, tests.
+# [vision begin]
+# [vision end]
+
+# =====================================================================================================================
+# Dempster-Shafer fusion and room segmentation (issue 8): ROS-free library, nodelet library, tools, tests.
+# [fusion begin]
+# [fusion end]
 
 # ---------------------------------------------------------------------------------------------------------------------
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros

@@ -12,7 +12,8 @@ CATKIN   := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=
             -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 SETUP    := source $(WS)/devel/setup.bash
 # A private master and log folders for tests, so they never touch $HOME or another roscore.
-TEST_ENV := ROS_MASTER_URI=http://127.0.0.1:11611 ROS_IP=127.0.0.1 ROS_HOME=$(WS)/ros_home \
+TEST_PORT ?= 11611
+TEST_ENV := ROS_MASTER_URI=http://127.0.0.1:$(TEST_PORT) ROS_IP=127.0.0.1 ROS_HOME=$(WS)/ros_home \
             ROS_LOG_DIR=$(WS)/ros_home/log SEMANTIC_PLACES_DATA=$(DATA)
 
 .PHONY: all deps link-package build test checks demo bench models test-data clean help

@@ -14,11 +14,16 @@
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
+  <depend>cv_bridge</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
   <depend>geometry_msgs</depend>
+  <depend>image_geometry</depend>
+  <depend>image_transport</depend>
+  <depend>map_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>
+  <depend>pcl_conversions</depend>
   <depend>pluginlib</depend>
   <depend>roscpp</depend>
   <depend>rosbag</depend>
@@ -27,6 +32,7 @@
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
   <depend>tf2</depend>
+  <depend>tf2_geometry_msgs</depend>
   <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>visualization_msgs</depend>
@@ -34,6 +40,8 @@
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>eigen</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>mrpt2</depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>

@@ -40,6 +40,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(Eigen3 REQUIRED)
 
 add_message_files(FILES
+  DoorDetection.msg
+  DoorDetections.msg
   LaserFeatures.msg
   ObjectDetection.msg
   ObjectDetections.msg

@@ -109,13 +109,14 @@ add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_
 # classes in-process (src/nodes). --no-undefined: a missing symbol fails the link here, not the plugin load at run time.
 add_library(${PROJECT_NAME}_nodelets
   src/nodelets/laser_features_nodelet.cpp
+  src/nodelets/place_accuracy_nodelet.cpp
   src/nodelets/place_classifier_nodelet.cpp
 )
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(${PROJECT_NAME}_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
-set(SEMANTIC_PLACES_NODES laser_features_node place_classifier_node)
+set(SEMANTIC_PLACES_NODES laser_features_node place_accuracy_node place_classifier_node)
 foreach(node ${SEMANTIC_PLACES_NODES})
   add_executable(${node} src/nodes/${node}.cpp)
   target_include_directories(${node} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -225,6 +226,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/place_classification_4x.test DEPENDENCIES test_place_accuracy)
   # rviz with rviz/semantic_places.rviz under Xvfb on the bag: the place_markers colours are on the screenshot.
   add_rostest(test/rostest/rviz_markers.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
+  # launch/demo.launch (make demo): the PlaceAccuracy node's final report on the shipped bag.
+  add_rostest(test/rostest/demo.test DEPENDENCIES ${PROJECT_NAME}_nodelets place_accuracy_node)
   add_rostest_gtest(test_bad_input test/rostest/bad_input.test test/ros/test_bad_input.cpp)
   target_include_directories(test_bad_input SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bad_input ${catkin_LIBRARIES})
@@ -235,6 +238,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_bag_reader test/unit/test_bag_reader.cpp)
   target_include_directories(test_bag_reader SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bag_reader ${PROJECT_NAME}_ros ${catkin_LIBRARIES} GTest::gtest_main)
+  target_compile_definitions(test_bag_reader PRIVATE PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   # The tools as a user runs them: --help, exit codes, errors naming the file, no partial output.
   catkin_add_gtest(test_tools test/unit/test_tools.cpp)
   target_compile_definitions(test_tools PRIVATE TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}"

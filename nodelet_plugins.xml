@@ -14,6 +14,14 @@
         `scan` (or feature vector on `features`), published as semantic_places/PlaceClassification on `place`.
       </description>
     </class>
+    <class name="semantic_places/PlaceAccuracy" type="semantic_places::PlaceAccuracyNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>
+        Scores `place` against a ground-truth PlaceClassification topic `ground_truth` (paired by stamp, e.g. a
+        simulate_run bag replayed through the pipeline): raw and HMM-filtered accuracy in the log, diagnostics, and
+        the final tables at shutdown (~report_file: also as JSON).
+      </description>
+    </class>
   </library>
   <!-- [localization plugins] -->
   <!-- [doors plugins] -->

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # `make demo`: the main job on data the package owns (no downloads, no third-party data needed):
+#  0. play the shipped bag test/data/sim_run.bag through the nodelets (launch/demo.launch; rviz when a display is
+#     present) and print raw and HMM-filtered accuracy against the bag's ground truth;
 #  1. generate an office building the shipped models have never seen, and drive a simulated robot through it;
 #  2. classify that run (and the committed test run) with the shipped 360-degree model;
 #  3. train a fresh model on three other generated buildings and evaluate it on the unseen one;
@@ -9,6 +11,18 @@ out=${1:?usage: demo.sh OUT_DIR}
 pkg=$(rospack find semantic_places)
 mkdir -p "$out"
 rooms="office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room,stairs=corridor"
+
+# A private master for the launch, so the demo never talks to a roscore the user has running.
+port=${DEMO_ROS_PORT:-11811}
+rviz=false
+if [ -n "${DISPLAY:-}" ] && command -v rviz >/dev/null; then rviz=true; fi
+echo "== 0. the shipped bag test/data/sim_run.bag through the nodelets (launch/demo.launch, 4x, rviz: $rviz) =="
+ROS_MASTER_URI=http://127.0.0.1:$port ROS_HOME="$out/ros_home" ROS_LOG_DIR="$out/ros_home/log" \
+  roslaunch -p "$port" semantic_places demo.launch rate:=4 use_rviz:=$rviz report_file:="$out/demo_place_accuracy.json" \
+  2>&1 | grep -v -e 'Loading nodelet' -e 'waitForService' -e 'Unloading nodelet' -e '^\[.*\] killing on exit' \
+             -e 'remappings:' -e '/scan -> /scan' -e '/ground_truth -> '
+echo "(the same figures offline: evaluate --model models/laser_360.yaml --bag test/data/sim_run.bag --hmm)"
+echo
 
 echo "== 1. a new building (seed 101) and a 2-minute simulated run through it =="
 rosrun semantic_places generate_world --seed 101 --out "$out/world_101"
@@ -36,7 +50,7 @@ intel="${SEMANTIC_PLACES_DATA:-../shared/data}/scans/intel.scans.jsonl"
 echo
 if [ -f "$intel" ]; then
   echo "== 4. shipped model models/laser_180.yaml on the real Intel Research Lab scans ($intel) =="
-  rosrun semantic_places evaluate --model "$pkg/models/laser_180.yaml" --scans "$intel" --class-map "$rooms"
+  rosrun semantic_places evaluate --model "$pkg/models/laser_180.yaml" --scans "$intel" --class-map "$rooms" --hmm
 else
   echo "(real Intel scans not found at $intel: skipping the real-data evaluation)"
 fi

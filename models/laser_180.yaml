@@ -266,7 +266,7 @@ scanner:
   robot_radius: 0.34999999999999998
 training:
   note: "make models: generate_world seeds 1000-1007, styles loop office_corridor l_shape t_junction cluttered_loop loop office_corridor l_shape"
-  maps: /tmp/tmp.oY1wVJQZ1Q/world_1000/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1001/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1002/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1003/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1004/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1005/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1006/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1007/map.yaml
+  maps: /tmp/tmp.corFdxhkcZ/world_1000/map.yaml,/tmp/tmp.corFdxhkcZ/world_1001/map.yaml,/tmp/tmp.corFdxhkcZ/world_1002/map.yaml,/tmp/tmp.corFdxhkcZ/world_1003/map.yaml,/tmp/tmp.corFdxhkcZ/world_1004/map.yaml,/tmp/tmp.corFdxhkcZ/world_1005/map.yaml,/tmp/tmp.corFdxhkcZ/world_1006/map.yaml,/tmp/tmp.corFdxhkcZ/world_1007/map.yaml
   scans: ""
   class_map: kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room
   seed: 1
@@ -1303,14 +1303,15 @@ hmm:
   classes: [corridor, doorway, room]
   move_threshold_m: 0.05
   move_threshold_rad: 0.05
+  move_step_m: 0.35
   observation:
     - [0.8931902985074627, 0.007462686567164179, 0.09934701492537314]
     - [0.3902439024390244, 0.27439024390243905, 0.3353658536585366]
     - [0.04298143098298922, 0.01778989741592001, 0.9392286716010908]
   transition_move:
-    - [0.9887459807073955, 0.010718113612004287, 0.0005359056806002144]
-    - [0.2631578947368421, 0.5394736842105263, 0.19736842105263158]
-    - [0.00016482610845557937, 0.00263721773528927, 0.9971979561562552]
+    - [0.9891648381521971, 0.010815743995029029, 1.941785277384027e-05]
+    - [0.21184022824536378, 0.5620542082738944, 0.2261055634807418]
+    - [0.00010244851961889151, 0.06843561110541953, 0.9314619403749616]
   transition_stay:
     - [0.99, 0.005, 0.005]
     - [0.005, 0.99, 0.005]
@@ -1318,7 +1319,7 @@ hmm:
   notes:
     observation: confusion of the decision list on 10000 fresh scans simulated on the training maps (seed 11400714819323198486), rows truth, + pseudocount per cell, row-normalised
     observation_counts: 1914 15 212; 63 44 54; 330 136 7232
-    transition_move: 1000 simulated forward steps of 0.2,0.5 m per map from uniform free labelled poses with clearance >= robot radius, collision-free, + pseudocount per cell, row-normalised
-    transition_move_counts: 1844 19 0; 19 40 14; 0 15 6049
+    transition_move: steps of 0.2,0.5 m along 100 shortest paths per map between uniform free labelled cells with clearance >= robot radius, + pseudocount per cell, row-normalised
+    transition_move_counts: 50940 556 0; 593 1575 633; 0 667 9091
     transition_stay: identity with leak 0.01 spread evenly
     pseudocount: 1

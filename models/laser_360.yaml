@@ -266,7 +266,7 @@ scanner:
   robot_radius: 0.34999999999999998
 training:
   note: "make models: generate_world seeds 1000-1007, styles loop office_corridor l_shape t_junction cluttered_loop loop office_corridor l_shape"
-  maps: /tmp/tmp.oY1wVJQZ1Q/world_1000/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1001/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1002/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1003/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1004/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1005/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1006/map.yaml,/tmp/tmp.oY1wVJQZ1Q/world_1007/map.yaml
+  maps: /tmp/tmp.corFdxhkcZ/world_1000/map.yaml,/tmp/tmp.corFdxhkcZ/world_1001/map.yaml,/tmp/tmp.corFdxhkcZ/world_1002/map.yaml,/tmp/tmp.corFdxhkcZ/world_1003/map.yaml,/tmp/tmp.corFdxhkcZ/world_1004/map.yaml,/tmp/tmp.corFdxhkcZ/world_1005/map.yaml,/tmp/tmp.corFdxhkcZ/world_1006/map.yaml,/tmp/tmp.corFdxhkcZ/world_1007/map.yaml
   scans: ""
   class_map: kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room
   seed: 1
@@ -1160,14 +1160,15 @@ hmm:
   classes: [corridor, doorway, room]
   move_threshold_m: 0.05
   move_threshold_rad: 0.05
+  move_step_m: 0.35
   observation:
     - [0.9822761194029851, 0.005130597014925373, 0.012593283582089552]
     - [0.18902439024390244, 0.6707317073170732, 0.1402439024390244]
     - [0.003246331645240878, 0.004934424100766134, 0.991819244253993]
   transition_move:
-    - [0.9887459807073955, 0.010718113612004287, 0.0005359056806002144]
-    - [0.2631578947368421, 0.5394736842105263, 0.19736842105263158]
-    - [0.00016482610845557937, 0.00263721773528927, 0.9971979561562552]
+    - [0.9891648381521971, 0.010815743995029029, 1.941785277384027e-05]
+    - [0.21184022824536378, 0.5620542082738944, 0.2261055634807418]
+    - [0.00010244851961889151, 0.06843561110541953, 0.9314619403749616]
   transition_stay:
     - [0.99, 0.005, 0.005]
     - [0.005, 0.99, 0.005]
@@ -1175,7 +1176,7 @@ hmm:
   notes:
     observation: confusion of the decision list on 10000 fresh scans simulated on the training maps (seed 11400714819323198486), rows truth, + pseudocount per cell, row-normalised
     observation_counts: 2105 10 26; 30 109 22; 24 37 7637
-    transition_move: 1000 simulated forward steps of 0.2,0.5 m per map from uniform free labelled poses with clearance >= robot radius, collision-free, + pseudocount per cell, row-normalised
-    transition_move_counts: 1844 19 0; 19 40 14; 0 15 6049
+    transition_move: steps of 0.2,0.5 m along 100 shortest paths per map between uniform free labelled cells with clearance >= robot radius, + pseudocount per cell, row-normalised
+    transition_move_counts: 50940 556 0; 593 1575 633; 0 667 9091
     transition_stay: identity with leak 0.01 spread evenly
     pseudocount: 1

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <queue>
 #include <set>
 #include <sstream>
 
@@ -59,6 +61,112 @@ bool checkStochastic(const std::vector<double>& m, std::size_t k, const char* na
   }
   return true;
 }
+/// Per cell (row-major), the index in classes of its class after class_map when it is FREE, labelled with one of
+/// classes and has the robot's clearance, else -1: where simulated steps may start and end.
+std::vector<int> candidateClasses(const LabelledMap& map, const ScanSimulator& simulator, const ClassMap& class_map,
+                                  const std::vector<std::string>& classes, double robot_radius)
+{
+  std::vector<int> out(static_cast<std::size_t>(map.width()) * static_cast<std::size_t>(map.height()), -1);
+  for (int row = 0; row < map.height(); ++row)
+  {
+    for (int col = 0; col < map.width(); ++col)
+    {
+      if (map.state(col, row) != CellState::FREE)
+      {
+        continue;
+      }
+      const std::string& name = class_map.apply(map.className(col, row));
+      const auto it = std::find(classes.begin(), classes.end(), name);
+      if (it == classes.end())
+      {
+        continue;
+      }
+      double x = 0.0, y = 0.0;
+      map.cellToWorld(col, row, &x, &y);
+      const double c = simulator.clearance(x, y);
+      if (std::isfinite(c) && c >= robot_radius)
+      {
+        out[static_cast<std::size_t>(row) * static_cast<std::size_t>(map.width()) + static_cast<std::size_t>(col)] =
+            static_cast<int>(it - classes.begin());
+      }
+    }
+  }
+  return out;
+}
+
+/**
+ * Shortest 8-connected path from start to goal (cell indices) through cells with allowed[i] >= 0, no corner cutting
+ * (a diagonal move needs both orthogonal neighbours allowed); A* with the octile-distance heuristic. Scratch buffers
+ * are passed in to be reused across calls. Returns the cells from start to goal, empty when unreachable.
+ */
+std::vector<std::size_t> shortestPath(const std::vector<int>& allowed, int width, int height, std::size_t start,
+                                      std::size_t goal, std::vector<float>* cost, std::vector<int64_t>* parent)
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  cost->assign(allowed.size(), inf);
+  parent->assign(allowed.size(), -1);
+  const int gc = static_cast<int>(goal % static_cast<std::size_t>(width));
+  const int gr = static_cast<int>(goal / static_cast<std::size_t>(width));
+  const auto heuristic = [gc, gr](int c, int r)
+  {
+    const float dx = static_cast<float>(std::abs(c - gc));
+    const float dy = static_cast<float>(std::abs(r - gr));
+    return std::max(dx, dy) + (static_cast<float>(M_SQRT2) - 1.0f) * std::min(dx, dy);
+  };
+  using Entry = std::pair<float, std::size_t>;  // (f = g + h, cell)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  (*cost)[start] = 0.0f;
+  open.emplace(heuristic(static_cast<int>(start % static_cast<std::size_t>(width)),
+                         static_cast<int>(start / static_cast<std::size_t>(width))),
+               start);
+  const auto ok = [&](int c, int r)
+  { return c >= 0 && r >= 0 && c < width && r < height && allowed[static_cast<std::size_t>(r) * width + c] >= 0; };
+  while (!open.empty())
+  {
+    const auto [f, cell] = open.top();
+    open.pop();
+    const int c = static_cast<int>(cell % static_cast<std::size_t>(width));
+    const int r = static_cast<int>(cell / static_cast<std::size_t>(width));
+    const float g = (*cost)[cell];
+    if (f > g + heuristic(c, r) + 1e-3f)
+    {
+      continue;  // a stale entry
+    }
+    if (cell == goal)
+    {
+      break;
+    }
+    for (int dr = -1; dr <= 1; ++dr)
+    {
+      for (int dc = -1; dc <= 1; ++dc)
+      {
+        if ((dr == 0 && dc == 0) || !ok(c + dc, r + dr) || (dr != 0 && dc != 0 && (!ok(c + dc, r) || !ok(c, r + dr))))
+        {
+          continue;
+        }
+        const std::size_t next = static_cast<std::size_t>(r + dr) * width + static_cast<std::size_t>(c + dc);
+        const float ng = g + (dr != 0 && dc != 0 ? static_cast<float>(M_SQRT2) : 1.0f);
+        if (ng < (*cost)[next])
+        {
+          (*cost)[next] = ng;
+          (*parent)[next] = static_cast<int64_t>(cell);
+          open.emplace(ng + heuristic(c + dc, r + dr), next);
+        }
+      }
+    }
+  }
+  std::vector<std::size_t> path;
+  if (!std::isfinite((*cost)[goal]))
+  {
+    return path;
+  }
+  for (int64_t at = static_cast<int64_t>(goal); at >= 0; at = (*parent)[static_cast<std::size_t>(at)])
+  {
+    path.push_back(static_cast<std::size_t>(at));
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
 }  // namespace
 
 bool HmmModel::validate(std::string* error) const
@@ -85,9 +193,9 @@ bool HmmModel::validate(std::string* error) const
     return false;
   }
   if (!std::isfinite(move_threshold_m) || move_threshold_m < 0.0 || !std::isfinite(move_threshold_rad) ||
-      move_threshold_rad < 0.0)
+      move_threshold_rad < 0.0 || !std::isfinite(move_step_m) || move_step_m < 0.0)
   {
-    setError(error, "move thresholds must be finite and >= 0");
+    setError(error, "move thresholds and move_step_m must be finite and >= 0");
     return false;
   }
   return true;
@@ -111,6 +219,7 @@ void HmmFilter::reset()
   const std::size_t k = model_.size();
   belief_.assign(k, 1.0 / static_cast<double>(k));
   predicted_.assign(k, 0.0);
+  travelled_ = 0.0;
 }
 
 void HmmFilter::predict(HmmAction action)
@@ -151,14 +260,9 @@ void HmmFilter::correct(const std::vector<double>& likelihood)
   }
 }
 
-void HmmFilter::update(HmmAction action, int observed_label)
+std::vector<double> HmmFilter::hardLikelihood(int observed_label) const
 {
-  if (!valid_)
-  {
-    return;
-  }
   const std::size_t k = model_.size();
-  predict(action);
   std::vector<double> likelihood(k, 1.0);  // no observation: prediction only
   if (observed_label >= 0 && static_cast<std::size_t>(observed_label) < k)
   {
@@ -167,17 +271,12 @@ void HmmFilter::update(HmmAction action, int observed_label)
       likelihood[i] = model_.observation[i * k + static_cast<std::size_t>(observed_label)];
     }
   }
-  correct(likelihood);
+  return likelihood;
 }
 
-void HmmFilter::updateSoft(HmmAction action, const double* probabilities)
+std::vector<double> HmmFilter::softLikelihood(const double* probabilities) const
 {
-  if (!valid_)
-  {
-    return;
-  }
   const std::size_t k = model_.size();
-  predict(action);
   std::vector<double> likelihood(k, 1.0);
   if (probabilities != nullptr)
   {
@@ -202,7 +301,82 @@ void HmmFilter::updateSoft(HmmAction action, const double* probabilities)
       }
     }
   }
-  correct(likelihood);
+  return likelihood;
+}
+
+void HmmFilter::update(HmmAction action, int observed_label)
+{
+  if (!valid_)
+  {
+    return;
+  }
+  predict(action);
+  correct(hardLikelihood(observed_label));
+}
+
+void HmmFilter::updateSoft(HmmAction action, const double* probabilities)
+{
+  if (!valid_)
+  {
+    return;
+  }
+  predict(action);
+  correct(softLikelihood(probabilities));
+}
+
+void HmmFilter::predictSteps(std::size_t moves)
+{
+  if (moves == 0)
+  {
+    predict(HmmAction::STAY);
+    return;
+  }
+  for (std::size_t m = 0; m < moves; ++m)
+  {
+    if (m > 0)
+    {
+      belief_ = predicted_;  // chain the MOVE predictions: T^moves
+    }
+    predict(HmmAction::MOVE);
+  }
+}
+
+void HmmFilter::updateSteps(std::size_t moves, int observed_label)
+{
+  if (!valid_)
+  {
+    return;
+  }
+  predictSteps(moves);
+  correct(hardLikelihood(observed_label));
+}
+
+void HmmFilter::updateSoftSteps(std::size_t moves, const double* probabilities)
+{
+  if (!valid_)
+  {
+    return;
+  }
+  predictSteps(moves);
+  correct(softLikelihood(probabilities));
+}
+
+std::size_t HmmFilter::movesFromMotion(double dx, double dy, double dtheta)
+{
+  if (!std::isfinite(dx) || !std::isfinite(dy) || !std::isfinite(dtheta))
+  {
+    return 1;  // unknown motion: the robot may have moved
+  }
+  if (!(model_.move_step_m > 0.0))
+  {
+    return actionFromMotion(dx, dy, dtheta, model_) == HmmAction::MOVE ? 1 : 0;
+  }
+  travelled_ += std::hypot(dx, dy);
+  // A bound on the MOVEs of one update: a jump of kilometres (a tf reset) must not loop for ever.
+  constexpr double MAX_MOVES = 1000.0;
+  const double whole = std::min(std::floor(travelled_ / model_.move_step_m), MAX_MOVES);
+  travelled_ = whole >= MAX_MOVES ? 0.0 : travelled_ - whole * model_.move_step_m;
+  return static_cast<std::size_t>(whole);
 }
 
 int HmmFilter::mostLikely() const
@@ -338,6 +512,85 @@ bool simulateMoveTransitions(const LabelledMap& map, const ScanSimulator& simula
     }
     (*counts)[static_cast<std::size_t>(from) * k + static_cast<std::size_t>(to)] += 1.0;
     ++done;
+  }
+  return true;
+}
+
+bool simulatePathTransitions(const LabelledMap& map, const ScanSimulator& simulator, const ClassMap& class_map,
+                             const std::vector<std::string>& classes, const TransitionSimulation& settings,
+                             std::mt19937_64* rng, std::vector<double>* counts, std::string* error)
+{
+  const std::size_t k = classes.size();
+  if (counts->size() != k * k)
+  {
+    counts->assign(k * k, 0.0);
+  }
+  if (!simulator.ready() || !(settings.min_step > 0.0) || !(settings.max_step >= settings.min_step))
+  {
+    setError(error, "simulator not set up or bad step range (path steps need min_step > 0)");
+    return false;
+  }
+  const std::vector<int> allowed = candidateClasses(map, simulator, class_map, classes, settings.robot_radius);
+  std::vector<std::size_t> cells;
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+  {
+    if (allowed[i] >= 0)
+    {
+      cells.push_back(i);
+    }
+  }
+  if (cells.empty())
+  {
+    setError(error,
+             "no FREE labelled cell of the classes with clearance >= " + std::to_string(settings.robot_radius) + " m");
+    return false;
+  }
+  const double res = map.resolution();
+  const std::size_t max_tries = 20 * std::max<std::size_t>(settings.runs, 1);
+  std::vector<float> cost;
+  std::vector<int64_t> parent;
+  std::size_t done = 0;
+  for (std::size_t tries = 0; done < settings.runs; ++tries)
+  {
+    if (tries >= max_tries)
+    {
+      setError(error, "only " + std::to_string(done) + " of " + std::to_string(settings.runs) + " paths in " +
+                          std::to_string(max_tries) + " tries (start and goal unconnected)");
+      return false;
+    }
+    const std::size_t start = cells[uniformIndex(rng, cells.size())];
+    const std::size_t goal = cells[uniformIndex(rng, cells.size())];
+    const std::vector<std::size_t> path = shortestPath(allowed, map.width(), map.height(), start, goal, &cost, &parent);
+    if (path.size() < 2)
+    {
+      continue;
+    }
+    // Walk the path; a position every min_step..max_step metres of arc length, its class the class of the cell
+    // reached there.
+    double next = settings.min_step + (settings.max_step - settings.min_step) * uniform01(rng);
+    double along = 0.0;
+    int from = allowed[path.front()];
+    std::size_t steps = 0;
+    for (std::size_t i = 1; i < path.size(); ++i)
+    {
+      const bool diagonal =
+          path[i] % static_cast<std::size_t>(map.width()) != path[i - 1] % static_cast<std::size_t>(map.width()) &&
+          path[i] / static_cast<std::size_t>(map.width()) != path[i - 1] / static_cast<std::size_t>(map.width());
+      along += (diagonal ? M_SQRT2 : 1.0) * res;
+      if (along < next)
+      {
+        continue;
+      }
+      const int to = allowed[path[i]];
+      (*counts)[static_cast<std::size_t>(from) * k + static_cast<std::size_t>(to)] += 1.0;
+      ++steps;
+      from = to;
+      next = along + settings.min_step + (settings.max_step - settings.min_step) * uniform01(rng);
+    }
+    if (steps > 0)
+    {
+      ++done;
+    }
   }
   return true;
 }

@@ -272,6 +272,10 @@ HmmModel parseHmm(const YAML::Node& node, const std::vector<std::string>& classe
   {
     h.move_threshold_rad = readFinite(node["move_threshold_rad"], "hmm.move_threshold_rad");
   }
+  if (node["move_step_m"].IsDefined() && !node["move_step_m"].IsNull())  // absent in older files: 0, per update
+  {
+    h.move_step_m = readFinite(node["move_step_m"], "hmm.move_step_m");
+  }
   std::string problem;
   if (!h.validate(&problem))
   {
@@ -752,6 +756,7 @@ bool placeModelToYaml(const PlaceModel& model, std::string* yaml, std::string* e
     out << YAML::EndSeq;
     out << YAML::Key << "move_threshold_m" << YAML::Value << formatDouble(h.move_threshold_m);
     out << YAML::Key << "move_threshold_rad" << YAML::Value << formatDouble(h.move_threshold_rad);
+    out << YAML::Key << "move_step_m" << YAML::Value << formatDouble(h.move_step_m);
     emitMatrix(&out, "observation", h.observation, h.size());
     emitMatrix(&out, "transition_move", h.transition_move, h.size());
     emitMatrix(&out, "transition_stay", h.transition_stay, h.size());

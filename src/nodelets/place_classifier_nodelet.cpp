@@ -87,8 +87,8 @@ private:
   void publish(const std_msgs::Header& header, const PlaceEstimate& estimate);
   /// The odom_frame -> base_frame pose (x, y, yaw) at stamp, else the latest one; false without tf.
   bool poseAt(const ros::Time& stamp, double* x, double* y, double* yaw);
-  /// MOVE/STAY from the odom_frame -> base_frame displacement since the previous update; MOVE without a pose.
-  HmmAction actionFrom(bool have_pose, double x, double y, double yaw);
+  /// MOVE predictions for the update at pose (x, y, yaw) of base_frame in odom_frame (HmmFilter::movesFromMotion).
+  std::size_t movesFrom(bool have_pose, double x, double y, double yaw);
   /// Appends the pose to the path (every ~path_spacing of travel) and, with subscribers, publishes the markers.
   void publishMarkers(const semantic_places::PlaceClassification& place, bool have_pose, double x, double y);
   /// Wall time spent on one input message, for the diagnostics.
@@ -371,24 +371,24 @@ bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y
   return true;
 }
 
-HmmAction PlaceClassifierNodelet::actionFrom(bool have_pose, double x, double y, double yaw)
+std::size_t PlaceClassifierNodelet::movesFrom(bool have_pose, double x, double y, double yaw)
 {
   if (!have_pose)
   {
     have_last_pose_ = false;
-    return HmmAction::MOVE;
+    return 1;  // unknown motion: one MOVE
   }
-  HmmAction action = HmmAction::MOVE;  // no previous pose: the first update after start, reset or a tf gap
+  std::size_t moves = 1;  // no previous pose: the first update after start, reset or a tf gap
   if (have_last_pose_)
   {
     const double dtheta = std::remainder(yaw - last_yaw_, 2.0 * M_PI);
-    action = actionFromMotion(x - last_x_, y - last_y_, dtheta, filter_.model());
+    moves = filter_.movesFromMotion(x - last_x_, y - last_y_, dtheta);
   }
   have_last_pose_ = true;
   last_x_ = x;
   last_y_ = y;
   last_yaw_ = yaw;
-  return action;
+  return moves;
 }
 
 void PlaceClassifierNodelet::publish(const std_msgs::Header& header, const PlaceEstimate& estimate)
@@ -405,14 +405,14 @@ void PlaceClassifierNodelet::publish(const std_msgs::Header& header, const Place
   if (use_hmm_)
   {
     std::lock_guard<std::mutex> lock(filter_mutex_);
-    const HmmAction action = actionFrom(have_pose, x, y, yaw);
+    const std::size_t moves = movesFrom(have_pose, x, y, yaw);
     if (hmm_use_probabilities_)
     {
-      filter_.updateSoft(action, estimate.probabilities.data());
+      filter_.updateSoftSteps(moves, estimate.probabilities.data());
     }
     else
     {
-      filter_.update(action, estimate.label);
+      filter_.updateSteps(moves, estimate.label);
     }
     out->filtered_probabilities.assign(filter_.belief().begin(), filter_.belief().end());
     out->filtered_label = filter_.mostLikely();

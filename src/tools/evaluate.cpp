@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -13,6 +14,7 @@
 #include "semantic_places/core/evaluation.h"
 #include "semantic_places/core/hmm_filter.h"
 #include "semantic_places/core/labelled_map.h"
+#include "semantic_places/core/number_format.h"
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/scan_sequence.h"
 #include "semantic_places/core/scan_simulator.h"
@@ -36,6 +38,7 @@ struct Counter
   ConfusionMatrix soft;
   std::vector<uint8_t> raw_correct, hard_correct, soft_correct;
   std::size_t moves = 0, stays = 0;
+  std::string predictions;  ///< --predictions-out: one JSON object per scan, in sequence order
 };
 
 /// Where the filter gets MOVE / STAY from (--hmm).
@@ -90,8 +93,8 @@ int evaluateScan(const PlaceClassifier& clf, const ClassMap& class_map, const La
   return t;
 }
 
-/// The action between two consecutive scans: from odom when both have it, else from pose, else MOVE.
-HmmAction stepAction(const SequenceItem& prev, const SequenceItem& cur, const HmmModel& model)
+/// The motion between two consecutive scans: from odom when both have it, else from pose, else unknown (NaN).
+void stepMotion(const SequenceItem& prev, const SequenceItem& cur, double* dx, double* dy, double* dtheta)
 {
   const std::optional<PoseArray>* a = nullptr;
   const std::optional<PoseArray>* b = nullptr;
@@ -107,14 +110,45 @@ HmmAction stepAction(const SequenceItem& prev, const SequenceItem& cur, const Hm
   }
   if (a == nullptr)
   {
-    return HmmAction::MOVE;
+    *dx = *dy = *dtheta = std::numeric_limits<double>::quiet_NaN();
+    return;
   }
-  return actionFromMotion((**b)[0] - (**a)[0], (**b)[1] - (**a)[1], (**b)[2] - (**a)[2], model);
+  *dx = (**b)[0] - (**a)[0];
+  *dy = (**b)[1] - (**a)[1];
+  *dtheta = std::remainder((**b)[2] - (**a)[2], 2.0 * M_PI);
+}
+
+/// Class name of index i, or null for -1.
+nlohmann::json classOrNull(const std::vector<std::string>& classes, int i)
+{
+  return i >= 0 && static_cast<std::size_t>(i) < classes.size() ? nlohmann::json(classes[static_cast<std::size_t>(i)])
+                                                                : nlohmann::json(nullptr);
+}
+
+/// Appends the --predictions-out line of scan i of sequence `sequence` to c->predictions.
+void recordPrediction(const std::vector<std::string>& classes, std::size_t sequence, std::size_t i,
+                      const std::string& truth, const PlaceEstimate& est, const HmmFilter* hard, const HmmFilter* soft,
+                      Counter* c)
+{
+  nlohmann::json j;
+  j["sequence"] = sequence;
+  j["index"] = i;
+  j["truth"] = truth;
+  j["raw"] = classOrNull(classes, est.label);
+  j["probabilities"] = est.probabilities;
+  if (hard != nullptr && soft != nullptr)
+  {
+    j["hard"] = classOrNull(classes, hard->mostLikely());
+    j["hard_belief"] = hard->belief();
+    j["soft"] = classOrNull(classes, soft->mostLikely());
+    j["soft_belief"] = soft->belief();
+  }
+  c->predictions += j.dump() + "\n";
 }
 
 /// Classifies a sequence in time order; with the filter on, runs the hard and the soft HMM from a uniform belief.
 void evaluateSequence(const PlaceClassifier& clf, const ClassMap& class_map, const FilterSettings& filter,
-                      const std::vector<SequenceItem>& items, Counter* c)
+                      const std::vector<SequenceItem>& items, bool record, std::size_t sequence, Counter* c)
 {
   HmmFilter hard(filter.model);
   HmmFilter soft(filter.model);
@@ -124,17 +158,30 @@ void evaluateSequence(const PlaceClassifier& clf, const ClassMap& class_map, con
     const int truth = evaluateScan(clf, class_map, *items[i].scan, items[i].label, c, &est);
     if (!filter.enabled)
     {
+      if (record)
+      {
+        recordPrediction(clf.classes(), sequence, i, class_map.apply(items[i].label), est, nullptr, nullptr, c);
+      }
       continue;
     }
     // The first scan has no previous one: STAY (a symmetric STAY matrix keeps the uniform Bel(xi_0) uniform).
-    const HmmAction action = i == 0 ? HmmAction::STAY : stepAction(items[i - 1], items[i], filter.model);
+    // Both filters see the same motion, so one decides the number of MOVE predictions for both.
+    std::size_t moves = 0;
     if (i > 0)
     {
-      ++(action == HmmAction::MOVE ? c->moves : c->stays);
+      double dx = 0.0, dy = 0.0, dtheta = 0.0;
+      stepMotion(items[i - 1], items[i], &dx, &dy, &dtheta);
+      moves = hard.movesFromMotion(dx, dy, dtheta);
+      c->moves += moves;
+      c->stays += moves == 0 ? 1 : 0;
     }
-    hard.update(action, est.label);  // an invalid scan (label -1) only predicts
-    soft.updateSoft(
-        action, est.label >= 0 && est.probabilities.size() == filter.model.size() ? est.probabilities.data() : nullptr);
+    hard.updateSteps(moves, est.label);  // an invalid scan (label -1) only predicts
+    soft.updateSoftSteps(
+        moves, est.label >= 0 && est.probabilities.size() == filter.model.size() ? est.probabilities.data() : nullptr);
+    if (record)
+    {
+      recordPrediction(clf.classes(), sequence, i, class_map.apply(items[i].label), est, &hard, &soft, c);
+    }
     if (truth < 0)
     {
       continue;
@@ -212,6 +259,16 @@ int main(int argc, char** argv)
               "odometry step (m, from the JSONL odom, else pose) above which the action is MOVE (default: the "
               "model's)");
   args.option("move-threshold-rad", "RAD", "turn (rad) above which the action is MOVE (default: the model's)");
+  args.option("move-step", "M",
+              "metres of travel per MOVE prediction (0: one MOVE per update above the thresholds, Rottmann et al.) "
+              "(default: the model's hmm.move_step_m)");
+  args.option("odom-frame", "FRAME", "with --bag and --hmm: odometry from the /tf transforms FRAME -> --base-frame",
+              "odom");
+  args.option("base-frame", "FRAME", "see --odom-frame", "base_link");
+  args.option("predictions-out", "FILE",
+              "write one JSON object per scan of the sequences (--scans, --bag) to FILE (atomically): sequence, "
+              "index, truth, raw label and probabilities, and with --hmm the hard and soft filtered labels and "
+              "beliefs");
   int code = 0;
   if (!args.parse(argc, argv, &code))
   {
@@ -267,7 +324,8 @@ int main(int argc, char** argv)
     }
     filter.model = *clf.model().hmm;
     for (const auto& opt : {std::make_pair("move-threshold", &filter.model.move_threshold_m),
-                            std::make_pair("move-threshold-rad", &filter.model.move_threshold_rad)})
+                            std::make_pair("move-threshold-rad", &filter.model.move_threshold_rad),
+                            std::make_pair("move-step", &filter.model.move_step_m)})
     {
       if (!args.get(opt.first).empty() && (!args.getDouble(opt.first, opt.second) || !(*opt.second >= 0)))
       {
@@ -276,6 +334,8 @@ int main(int argc, char** argv)
     }
   }
 
+  const bool record = args.has("predictions-out");
+  std::size_t sequence = 0;
   Counter c;
   c.matrix = ConfusionMatrix(clf.classes());
   c.hard = ConfusionMatrix(clf.classes());
@@ -292,7 +352,7 @@ int main(int argc, char** argv)
     {
       items.push_back({&e.scan, e.label, e.odom, e.pose});
     }
-    evaluateSequence(clf, class_map, filter, items, &c);
+    evaluateSequence(clf, class_map, filter, items, record, sequence++, &c);
   }
   for (const auto& path : bags)
   {
@@ -301,12 +361,18 @@ int main(int argc, char** argv)
     {
       return bad(err);
     }
-    std::vector<SequenceItem> items;  // no odometry in the bag reader: every step is MOVE
+    // Odometry from the bag's odom -> base_link transforms (what the PlaceClassifier nodelet reads from tf);
+    // without them every step is MOVE.
+    if (filter.enabled && readOdometryFromBag(path, args.get("odom-frame"), args.get("base-frame"), &scans, &err) < 0)
+    {
+      return bad(err);
+    }
+    std::vector<SequenceItem> items;
     for (const auto& s : scans)
     {
-      items.push_back({&s.scan, s.label, std::nullopt, std::nullopt});
+      items.push_back({&s.scan, s.label, s.odom, std::nullopt});
     }
-    evaluateSequence(clf, class_map, filter, items, &c);
+    evaluateSequence(clf, class_map, filter, items, record, sequence++, &c);
   }
   for (std::size_t m = 0; m < maps.size(); ++m)
   {
@@ -356,6 +422,7 @@ int main(int argc, char** argv)
     h["reported"] = soft_reported ? "soft" : "hard";
     h["move_threshold_m"] = filter.model.move_threshold_m;
     h["move_threshold_rad"] = filter.model.move_threshold_rad;
+    h["move_step_m"] = filter.model.move_step_m;
     h["steps_move"] = c.moves;
     h["steps_stay"] = c.stays;
     h["raw_confusion"] = nlohmann::json::parse(toJson(c.matrix))["confusion"];
@@ -369,6 +436,11 @@ int main(int argc, char** argv)
   }
   const std::string json_text = j.dump(2) + "\n";
   if (args.has("json-out") && !writeFileAtomic(args.get("json-out"), json_text, &err))
+  {
+    std::cerr << "evaluate: error: " << err << "\n";
+    return tools::EXIT_FAILURE_OTHER;
+  }
+  if (record && !writeFileAtomic(args.get("predictions-out"), c.predictions, &err))
   {
     std::cerr << "evaluate: error: " << err << "\n";
     return tools::EXIT_FAILURE_OTHER;
@@ -402,8 +474,12 @@ int main(int argc, char** argv)
       };
       line("hmm hard", c.hard, c.hard_correct);
       line("hmm soft", c.soft, c.soft_correct);
-      std::cout << "steps: " << c.moves << " MOVE, " << c.stays << " STAY (thresholds " << filter.model.move_threshold_m
-                << " m, " << filter.model.move_threshold_rad << " rad)\n";
+      std::cout << "predictions: " << c.moves << " MOVE, " << c.stays << " STAY ("
+                << (filter.model.move_step_m > 0
+                        ? "one MOVE per " + formatShortestDouble(filter.model.move_step_m) + " m travelled"
+                        : "one MOVE per update above " + formatShortestDouble(filter.model.move_threshold_m) +
+                              " m or " + formatShortestDouble(filter.model.move_threshold_rad) + " rad")
+                << ")\n";
     }
     std::cout << "skipped: " << c.matrix.skippedUnlabelled() << " unlabelled, " << c.matrix.skippedUnknownClass()
               << " of classes the model lacks, " << c.invalid << " without a valid beam\n";

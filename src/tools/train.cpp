@@ -94,6 +94,16 @@ int main(int argc, char** argv)
               "labelled poses (the paper: 1,000); 0 = no hmm section. Needs --maps",
               "1000");
   args.option("hmm-step", "MIN,MAX", "length of the simulated MOVE steps, metres", "0.2,0.5");
+  args.option("hmm-transitions", "HOW",
+              "how the MOVE steps are sampled: 'paths' (ours: consecutive positions along shortest paths between "
+              "random free labelled cells, --hmm-paths per map) or 'random' (Rottmann et al.: --hmm-runs independent "
+              "steps from random poses)",
+              "paths");
+  args.option("hmm-paths", "N", "paths per map with --hmm-transitions paths", "100");
+  args.option("hmm-move-step", "M",
+              "metres of travel per MOVE prediction at run time (stored as hmm.move_step_m); 'auto' = the mean of "
+              "--hmm-step; 0 = one MOVE per update that moved more than --move-threshold (Rottmann et al.)",
+              "auto");
   args.option("hmm-observation-samples", "N",
               "fresh scans simulated on the maps (same settings, another seed) whose confusion gives P(z | xi)",
               "10000");
@@ -389,11 +399,12 @@ int main(int argc, char** argv)
       {"validation_accuracy", va.str()},
   };
   // The HMM (Rottmann et al. 2005, Eq. 4): P(z | xi) and P(xi_t | xi_{t-1}, MOVE) estimated on the maps.
-  long long hmm_runs = 0, hmm_obs = 0;
+  long long hmm_runs = 0, hmm_obs = 0, hmm_paths = 0;
   double pseudocount = 0, leak = 0, move_m = 0, move_rad = 0;
   if (!args.getInt("hmm-runs", &hmm_runs) || !args.getInt("hmm-observation-samples", &hmm_obs) ||
-      !args.getDouble("hmm-pseudocount", &pseudocount) || !args.getDouble("hmm-stay-leak", &leak) ||
-      !args.getDouble("move-threshold", &move_m) || !args.getDouble("move-threshold-rad", &move_rad))
+      !args.getInt("hmm-paths", &hmm_paths) || !args.getDouble("hmm-pseudocount", &pseudocount) ||
+      !args.getDouble("hmm-stay-leak", &leak) || !args.getDouble("move-threshold", &move_m) ||
+      !args.getDouble("move-threshold-rad", &move_rad))
   {
     return tools::EXIT_BAD_INPUT;
   }
@@ -419,6 +430,20 @@ int main(int argc, char** argv)
     {
       return bad("--hmm-step wants MIN,MAX in metres with 0 <= MIN <= MAX, not '" + args.get("hmm-step") + "'");
     }
+  }
+  const std::string transitions = args.get("hmm-transitions");
+  if (transitions != "paths" && transitions != "random")
+  {
+    return bad("--hmm-transitions must be 'paths' or 'random', not '" + transitions + "'");
+  }
+  if (transitions == "paths" && (hmm_paths < 1 || !(tsim.min_step > 0)))
+  {
+    return bad("--hmm-transitions paths needs --hmm-paths >= 1 and a --hmm-step MIN > 0");
+  }
+  double move_step = 0.5 * (tsim.min_step + tsim.max_step);
+  if (args.get("hmm-move-step") != "auto" && (!args.getDouble("hmm-move-step", &move_step) || !(move_step >= 0)))
+  {
+    return bad("--hmm-move-step must be 'auto' or a number of metres >= 0, not '" + args.get("hmm-move-step") + "'");
   }
   if (hmm_runs < 0 || hmm_obs < 1 || !(pseudocount >= 0) || !(leak >= 0 && leak < 1) || !(move_m >= 0) ||
       !(move_rad >= 0))
@@ -458,8 +483,10 @@ int main(int argc, char** argv)
         confusion[static_cast<std::size_t>(truth) * k + static_cast<std::size_t>(predicted)] += 1.0;
       }
     }
-    // MOVE: tsim.runs forward steps per map, class -> class after the class map.
-    tsim.runs = static_cast<std::size_t>(hmm_runs);
+    // MOVE: tsim.runs forward steps per map (random), or steps along tsim.runs paths per map (paths); class ->
+    // class after the class map.
+    const bool paths = transitions == "paths";
+    tsim.runs = static_cast<std::size_t>(paths ? hmm_paths : hmm_runs);
     tsim.robot_radius = radius;
     std::vector<double> moves(k * k, 0.0);
     for (std::size_t m = 0; m < maps.size(); ++m)
@@ -472,7 +499,8 @@ int main(int argc, char** argv)
       }
       std::mt19937_64 rng(static_cast<uint64_t>(seed) * 1000003ULL + 7919ULL * m + 17ULL);
       std::vector<double> counts(k * k, 0.0);
-      if (!simulateMoveTransitions(map, sim, class_map, model.classes, tsim, &rng, &counts, &err))
+      if (!(paths ? simulatePathTransitions(map, sim, class_map, model.classes, tsim, &rng, &counts, &err)
+                  : simulateMoveTransitions(map, sim, class_map, model.classes, tsim, &rng, &counts, &err)))
       {
         std::cout << "  " << maps[m] << ": no transitions (" << err << ")\n";
         continue;
@@ -489,6 +517,7 @@ int main(int argc, char** argv)
     h.transition_stay = stayTransition(k, leak);
     h.move_threshold_m = move_m;
     h.move_threshold_rad = move_rad;
+    h.move_step_m = move_step;
     if (!h.validate(&err))
     {
       return bad("hmm: " + err);
@@ -508,9 +537,13 @@ int main(int argc, char** argv)
                             " fresh scans simulated on the training maps (seed " + std::to_string(obs_seed) +
                             "), rows truth, + pseudocount per cell, row-normalised"},
         {"observation_counts", countsText(confusion)},
-        {"transition_move", std::to_string(hmm_runs) + " simulated forward steps of " + args.get("hmm-step") +
-                                " m per map from uniform free labelled poses with clearance >= robot radius, "
-                                "collision-free, + pseudocount per cell, row-normalised"},
+        {"transition_move",
+         paths ? "steps of " + args.get("hmm-step") + " m along " + std::to_string(hmm_paths) +
+                     " shortest paths per map between uniform free labelled cells with clearance >= robot radius, + "
+                     "pseudocount per cell, row-normalised"
+               : std::to_string(hmm_runs) + " simulated forward steps of " + args.get("hmm-step") +
+                     " m per map from uniform free labelled poses with clearance >= robot radius, collision-free, + "
+                     "pseudocount per cell, row-normalised"},
         {"transition_move_counts", countsText(moves)},
         {"transition_stay", "identity with leak " + args.get("hmm-stay-leak") + " spread evenly"},
         {"pseudocount", args.get("hmm-pseudocount")},

@@ -1,6 +1,7 @@
 // Reads the real bags of ../shared/data/scans (when present) and a bag written here with rosbag's own writer.
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
+#include <semantic_places/core/scan_sequence.h>
 #include <semantic_places/ros/bag_reader.h>
 #include <sensor_msgs/LaserScan.h>
 #include <unistd.h>
@@ -52,6 +53,39 @@ TEST(BagReader, ReadsScansWrittenByRosbag)
   EXPECT_FALSE(semantic_places::readScansFromBag(path, "/other", &scans, &err));
   EXPECT_NE(err.find("/other"), std::string::npos) << err;
   std::remove(path.c_str());
+}
+
+TEST(BagReader, OdometryFromTfMatchesTheSideCar)
+{
+  // simulate_run writes the same run twice: the bag (/tf odom -> base_link at the odometry rate) and the JSONL
+  // side-car (odom at each scan). The interpolated tf pose at each scan stamp must equal the side-car's.
+  const std::string dir = PACKAGE_DIR "/test/data/";
+  std::vector<semantic_places::StampedScan> scans;
+  std::string error;
+  ASSERT_TRUE(semantic_places::readScansFromBag(dir + "sim_run.bag", "/scan", &scans, &error)) << error;
+  ASSERT_EQ(semantic_places::readOdometryFromBag(dir + "sim_run.bag", "odom", "base_link", &scans, &error),
+            static_cast<long>(scans.size()))
+      << error;
+  semantic_places::ScanSequence seq;
+  ASSERT_TRUE(semantic_places::readScanSequence(dir + "sim_run.scans.jsonl", &seq, &error)) << error;
+  ASSERT_EQ(seq.entries.size(), scans.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < scans.size(); ++i)
+  {
+    ASSERT_TRUE(scans[i].odom && seq.entries[i].odom) << i;
+    for (int k = 0; k < 2; ++k)
+    {
+      worst = std::max(worst, std::abs((*scans[i].odom)[k] - (*seq.entries[i].odom)[k]));
+    }
+    worst = std::max(worst, std::abs(std::remainder((*scans[i].odom)[2] - (*seq.entries[i].odom)[2], 2.0 * M_PI)));
+  }
+  // The odometry runs at 50 Hz and is smooth: linear interpolation is within a millimetre / milliradian.
+  EXPECT_LT(worst, 1e-3);
+  // Other frames: no odometry, no error.
+  EXPECT_EQ(semantic_places::readOdometryFromBag(dir + "sim_run.bag", "odom", "nowhere", &scans, &error), 0);
+  EXPECT_FALSE(scans.front().odom);
+  EXPECT_EQ(semantic_places::readOdometryFromBag("/nonexistent.bag", "odom", "base_link", &scans, &error), -1);
+  EXPECT_NE(error.find("/nonexistent.bag"), std::string::npos) << error;
 }
 
 TEST(BagReader, MissingFileIsAClearError)

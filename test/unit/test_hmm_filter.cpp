@@ -288,6 +288,141 @@ TEST(HmmEstimation, SimulatedMoveTransitionsOnATwoRoomMap)
   EXPECT_NE(error.find("clearance"), std::string::npos) << error;
 }
 
+TEST(HmmFilter, MovesFromMotionPerUpdateIsThePapersAction)
+{
+  HmmModel m = twoClass();  // move_step_m 0: one MOVE per update above the thresholds (0.05 m, 0.05 rad)
+  HmmFilter f(m);
+  EXPECT_EQ(f.movesFromMotion(0.01, 0.0, 0.0), 0u);
+  EXPECT_EQ(f.movesFromMotion(0.04, 0.04, 0.0), 1u);  // 5.7 cm
+  EXPECT_EQ(f.movesFromMotion(3.0, 0.0, 0.0), 1u);    // however far
+  EXPECT_EQ(f.movesFromMotion(0.0, 0.0, 0.1), 1u);    // turning counts
+  EXPECT_EQ(f.movesFromMotion(std::nan(""), 0.0, 0.0), 1u);
+}
+
+TEST(HmmFilter, MovesFromMotionAccumulatesTravelPerStep)
+{
+  HmmModel m = twoClass();
+  m.move_step_m = 0.35;
+  HmmFilter f(m);
+  // 0.67 m per update (the Intel log's spacing): 1, 2, 2, 1, ... MOVEs; the remainder carries over.
+  EXPECT_EQ(f.movesFromMotion(0.67, 0.0, 0.0), 1u);  // 0.32 left
+  EXPECT_EQ(f.movesFromMotion(0.0, 0.67, 0.0), 2u);  // 0.99 -> 0.29 left
+  EXPECT_EQ(f.movesFromMotion(0.3, 0.4, 0.0), 2u);   // 0.29 + 0.5 = 0.79 -> 0.09 left
+  // 5 cm per update (a 40 Hz laser at 2 m/s): STAY until a whole step is travelled (0.09 + 6 * 0.05 = 0.39).
+  for (int i = 0; i < 5; ++i)
+  {
+    EXPECT_EQ(f.movesFromMotion(0.05, 0.0, 0.0), 0u) << i;
+  }
+  EXPECT_EQ(f.movesFromMotion(0.05, 0.0, 0.0), 1u);
+  // Turning on the spot does not change the place; unknown motion is one MOVE.
+  EXPECT_EQ(f.movesFromMotion(0.0, 0.0, 1.0), 0u);
+  EXPECT_EQ(f.movesFromMotion(std::nan(""), 0.0, 0.0), 1u);
+  // A jump of kilometres (a tf reset) is bounded, and reset() forgets the travelled distance.
+  EXPECT_EQ(f.movesFromMotion(1e6, 0.0, 0.0), 1000u);
+  EXPECT_EQ(f.movesFromMotion(0.34, 0.0, 0.0), 0u);
+  f.reset();
+  EXPECT_EQ(f.movesFromMotion(0.34, 0.0, 0.0), 0u);
+  EXPECT_EQ(f.movesFromMotion(0.01, 0.0, 0.0), 1u);
+}
+
+TEST(HmmFilter, UpdateStepsChainsTheMovePredictions)
+{
+  // Two MOVEs then the observation: the prior is T^T T^T Bel, by hand for the two-class model.
+  const HmmModel m = twoClass();
+  HmmFilter f(m);
+  f.updateSteps(2, 0);
+  // Bel0 = (0.5, 0.5); after one MOVE (0.55, 0.45); after two (0.575, 0.425); times P(z=0|.) = (0.9, 0.2).
+  const double a = 0.575 * 0.9, b = 0.425 * 0.2;
+  ASSERT_EQ(f.belief().size(), 2u);
+  EXPECT_NEAR(f.belief()[0], a / (a + b), 1e-12);
+  EXPECT_NEAR(f.belief()[1], b / (a + b), 1e-12);
+  // 0 moves is one STAY; 1 move equals update(MOVE, z); the soft variant with a one-hot equals the hard one.
+  HmmFilter g(m), h(m), s(m);
+  g.updateSteps(1, 1);
+  h.update(HmmAction::MOVE, 1);
+  const double one_hot[2] = {0.0, 1.0};
+  s.updateSoftSteps(1, one_hot);
+  EXPECT_EQ(g.belief(), h.belief());
+  EXPECT_NEAR(s.belief()[0], g.belief()[0], 1e-12);
+  HmmFilter stay(m), stay2(m);
+  stay.updateSteps(0, 0);
+  stay2.update(HmmAction::STAY, 0);
+  EXPECT_EQ(stay.belief(), stay2.belief());
+}
+
+TEST(HmmModel, RejectsANegativeMoveStep)
+{
+  HmmModel m = twoClass();
+  m.move_step_m = -0.1;
+  std::string error;
+  EXPECT_FALSE(m.validate(&error));
+  EXPECT_NE(error.find("move_step_m"), std::string::npos) << error;
+  m.move_step_m = 0.35;
+  EXPECT_TRUE(m.validate(&error)) << error;
+}
+
+TEST(HmmEstimation, PathTransitionsCrossTheDoorBetweenTwoRooms)
+{
+  // Two 3 m x 2 m rooms ("office", mapped to room) left and right of a 1 m wide doorway cell band ("doorway") in a
+  // 0.1 m wall at x = 3 m; 5 cm cells. Every path between the rooms crosses room -> doorway -> room.
+  const int w = 122, h = 40;
+  cv::Mat states(h, w, CV_8UC1, cv::Scalar(static_cast<int>(CellState::OCCUPIED)));
+  states(cv::Rect(1, 1, w - 2, h - 2)).setTo(static_cast<int>(CellState::FREE));
+  states(cv::Rect(60, 0, 2, h)).setTo(static_cast<int>(CellState::OCCUPIED));
+  states(cv::Rect(60, 10, 2, 20)).setTo(static_cast<int>(CellState::FREE));  // the 1 m opening
+  cv::Mat labels(h, w, CV_8UC1, cv::Scalar(1));
+  labels(cv::Rect(56, 0, 10, h)).setTo(2);  // a doorway band 0.5 m wide around the opening
+  LabelledMap map;
+  std::string error;
+  ASSERT_TRUE(LabelledMap::create(states, labels, 0.05, 0.0, 0.0, 0.0, {{1, "office"}, {2, "doorway"}}, &map, &error))
+      << error;
+  ScanSimulator sim;
+  ScanSimulatorConfig config;
+  config.beams = 8;
+  ASSERT_TRUE(sim.setup(map, config, &error)) << error;
+  ClassMap class_map;
+  ASSERT_TRUE(ClassMap::fromArgument("office=room", &class_map, &error)) << error;
+  TransitionSimulation settings;
+  settings.runs = 40;
+  settings.robot_radius = 0.3;
+  settings.min_step = 0.1;
+  settings.max_step = 0.1;  // a position every 10 cm (2 cells), so no step jumps over the 0.5 m doorway band
+  const std::vector<std::string> classes = {"doorway", "room"};
+  std::mt19937_64 rng(3);
+  std::vector<double> counts;
+  ASSERT_TRUE(simulatePathTransitions(map, sim, class_map, classes, settings, &rng, &counts, &error)) << error;
+  ASSERT_EQ(counts.size(), 4u);
+  // Rows from, columns to: [doorway->doorway, doorway->room; room->doorway, room->room].
+  // Every path enters the doorway band as often as it leaves it, and about half the paths cross (start and goal
+  // drawn independently over the two rooms); no room -> room step can skip the band.
+  EXPECT_GT(counts[2], 5.0);
+  EXPECT_NEAR(counts[1], counts[2], 1.0);
+  EXPECT_GT(counts[0], counts[2]);  // the band is 5 steps deep
+  EXPECT_GT(counts[3], 10.0 * counts[2]);
+  // Deterministic for a seed.
+  std::mt19937_64 rng2(3);
+  std::vector<double> again;
+  ASSERT_TRUE(simulatePathTransitions(map, sim, class_map, classes, settings, &rng2, &again, &error));
+  EXPECT_EQ(again, counts);
+  // With the opening closed the rooms are unconnected: the runs that draw start and goal in different rooms are
+  // redrawn, so it still succeeds, and no transition involves the doorway (its cells lack the clearance).
+  cv::Mat closed = states.clone();
+  closed(cv::Rect(60, 0, 2, h)).setTo(static_cast<int>(CellState::OCCUPIED));
+  LabelledMap closed_map;
+  ASSERT_TRUE(
+      LabelledMap::create(closed, labels, 0.05, 0.0, 0.0, 0.0, {{1, "office"}, {2, "doorway"}}, &closed_map, &error));
+  ScanSimulator closed_sim;
+  ASSERT_TRUE(closed_sim.setup(closed_map, config, &error)) << error;
+  std::vector<double> closed_counts;
+  ASSERT_TRUE(
+      simulatePathTransitions(closed_map, closed_sim, class_map, classes, settings, &rng, &closed_counts, &error))
+      << error;
+  EXPECT_EQ(closed_counts[1] + closed_counts[2], 0.0);
+  // A step range without a positive minimum is refused.
+  settings.min_step = 0.0;
+  EXPECT_FALSE(simulatePathTransitions(map, sim, class_map, classes, settings, &rng, &counts, &error));
+}
+
 // ---- the hmm section of the model file ----
 
 std::string tempPath(const std::string& name)

@@ -42,6 +42,10 @@ struct HmmModel
   std::vector<double> transition_stay;  ///< K*K row-major, P(xi_t = j | xi_{t-1} = i, STAY)
   double move_threshold_m = 0.05;       ///< translation (m) above which the step counts as MOVE
   double move_threshold_rad = 0.05;     ///< rotation (rad) above which the step counts as MOVE
+  /// 0: one MOVE per update whose motion exceeds a threshold (Rottmann et al.). > 0 (ours): one MOVE per
+  /// move_step_m metres of travel, accumulated over updates, so the transition model (estimated for steps of this
+  /// mean length) fits any scan rate: several MOVEs for a long step, STAY until a full step has been travelled.
+  double move_step_m = 0.0;
 
   /// K, the number of classes.
   std::size_t size() const
@@ -79,6 +83,18 @@ public:
    * an all-zero p (or nullptr) applies the prediction only.
    */
   void updateSoft(HmmAction action, const double* probabilities);
+  /**
+   * How many MOVE predictions the next update makes after the robot moved by (dx, dy, dtheta) since the previous
+   * one. With model().move_step_m == 0 (Rottmann et al.): 1 if actionFromMotion() says MOVE, else 0 (STAY). With
+   * move_step_m > 0: the translation is added to the distance travelled since the last MOVE, and one MOVE is due
+   * per whole move_step_m of it (the remainder is kept; turning on the spot does not change the place). Non-finite
+   * motion (unknown) gives 1. Updates the travelled distance; reset() clears it.
+   */
+  std::size_t movesFromMotion(double dx, double dy, double dtheta);
+  /// update() with `moves` MOVE predictions in a row (0: one STAY prediction), then the hard-label correction.
+  void updateSteps(std::size_t moves, int observed_label);
+  /// updateSoft() with `moves` MOVE predictions in a row (0: one STAY prediction).
+  void updateSoftSteps(std::size_t moves, const double* probabilities);
 
   /// Bel(xi_t), K values summing to 1 (empty when not valid()).
   const std::vector<double>& belief() const
@@ -101,9 +117,14 @@ private:
   HmmModel model_;
   std::vector<double> belief_;
   std::vector<double> predicted_;  ///< scratch: sum_{xi_{t-1}} P(xi_t | xi_{t-1}, u) Bel(xi_{t-1})
+  double travelled_ = 0.0;         ///< m since the last MOVE (move_step_m > 0)
   bool valid_ = false;
 
   void predict(HmmAction action);
+  /// `moves` MOVE predictions, or one STAY when moves == 0; the result is in predicted_.
+  void predictSteps(std::size_t moves);
+  std::vector<double> hardLikelihood(int observed_label) const;
+  std::vector<double> softLikelihood(const double* probabilities) const;
   void correct(const std::vector<double>& likelihood);
 };
 
@@ -122,7 +143,7 @@ std::vector<double> stayTransition(std::size_t k, double leak);
 /// Settings of the MOVE-transition simulation (Rottmann et al.: 1,000 runs, 20-50 cm forward).
 struct TransitionSimulation
 {
-  std::size_t runs = 1000;     ///< successful runs per map
+  std::size_t runs = 1000;     ///< successful runs per map (simulateMoveTransitions) / paths per map (simulatePath...)
   double min_step = 0.20;      ///< m
   double max_step = 0.50;      ///< m
   double robot_radius = 0.35;  ///< m; clearance needed at the start and at the end pose
@@ -137,6 +158,20 @@ struct TransitionSimulation
  * @return false with a reason when the map has no candidate start or too many steps are rejected.
  */
 bool simulateMoveTransitions(const LabelledMap& map, const ScanSimulator& simulator, const ClassMap& class_map,
+                             const std::vector<std::string>& classes, const TransitionSimulation& settings,
+                             std::mt19937_64* rng, std::vector<double>* counts, std::string* error);
+
+/**
+ * The MOVE transitions along simulated robot paths (ours; the paper samples independent steps from random poses,
+ * simulateMoveTransitions()). Per run: a start and a goal cell drawn uniformly over the candidate cells of
+ * simulateMoveTransitions() (FREE, labelled with one of classes, clearance >= robot_radius), the shortest
+ * 8-connected path between them through such cells (A*), and along it positions every min_step..max_step metres
+ * (uniform); each pair of consecutive positions adds one class -> class count. A robot that drives from place to
+ * place crosses doorways and enters rooms as often as its route does, which random poses in large rooms do not
+ * reflect. Runs whose goal is not reachable are redrawn (at most 20 * runs tries).
+ * @return false with a reason when the map has no candidate cell or no path could be found.
+ */
+bool simulatePathTransitions(const LabelledMap& map, const ScanSimulator& simulator, const ClassMap& class_map,
                              const std::vector<std::string>& classes, const TransitionSimulation& settings,
                              std::mt19937_64* rng, std::vector<double>* counts, std::string* error);
 

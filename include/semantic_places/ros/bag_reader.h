@@ -7,6 +7,8 @@
 
 #include <semantic_places/core/laser_scan.h>
 
+#include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,9 @@ struct StampedScan
   LaserScan scan;
   /// Ground-truth place (semantic_places/PlaceClassification on the label topic, same stamp), or "unlabelled".
   std::string label = "unlabelled";
+  /// The odom_frame -> base_frame pose (x, y, yaw) at the scan stamp, linearly interpolated between the two
+  /// neighbouring /tf transforms (as tf2 does); empty when the bag has no such transform around the stamp.
+  std::optional<std::array<double, 3>> odom;
 };
 
 /**
@@ -31,6 +36,14 @@ struct StampedScan
  */
 bool readScansFromBag(const std::string& path, const std::string& topic, std::vector<StampedScan>* scans,
                       std::string* error, const std::string& label_topic = "");
+
+/**
+ * Fills StampedScan::odom of each scan from the bag's /tf transforms with parent @p odom_frame and child
+ * @p base_frame (a direct transform, as simulate_run and most robot drivers publish it). Scans outside the span of
+ * those transforms keep no odom. Returns the number of scans that got one, or -1 with a message naming the file.
+ */
+long readOdometryFromBag(const std::string& path, const std::string& odom_frame, const std::string& base_frame,
+                         std::vector<StampedScan>* scans, std::string* error);
 
 }  // namespace semantic_places
 

@@ -1,5 +1,8 @@
 // semantic_places/LaserFeatures: sensor_msgs/LaserScan `scan` -> semantic_places/LaserFeatures `features`.
 // Lazy: the scan subscription exists only while `features` has subscribers (image_proc's connect-callback idiom).
+// Diagnostics (/diagnostics, once a second): features published and scans skipped since the last report, their
+// rate, and the mean and maximum extraction time.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <semantic_places/LaserFeatures.h>
@@ -8,6 +11,8 @@
 #include <semantic_places/ros/scan_conversion.h>
 #include <sensor_msgs/LaserScan.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -24,6 +29,7 @@ private:
   void onInit() override;
   void connectCb();
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   std::unique_ptr<LaserFeatureExtractor> extractor_;
   ScanPolicy policy_;
@@ -35,6 +41,17 @@ private:
   bool names_sent_ = false;
 
   std::size_t skipped_ = 0;
+
+  // Diagnostics: counts and extraction times since the last report, under stats_mutex_ (never held while
+  // publishing or while the updater runs other tasks).
+  std::mutex stats_mutex_;
+  std::size_t window_published_ = 0;
+  std::size_t window_skipped_ = 0;
+  double window_time_sum_ = 0.0;
+  double window_time_max_ = 0.0;
+  ros::WallTime window_start_;
+  std::unique_ptr<diagnostic_updater::Updater> updater_;
+  ros::WallTimer diagnostic_timer_;
 };
 
 void LaserFeaturesNodelet::onInit()
@@ -61,6 +78,14 @@ void LaserFeaturesNodelet::onInit()
   }
   feature_set_id_ = extractor_->featureSetId();
 
+  window_start_ = ros::WallTime::now();
+  updater_ = std::make_unique<diagnostic_updater::Updater>(getNodeHandle(), pnh, getName());
+  updater_->setHardwareID("none");
+  updater_->add("laser features", this, &LaserFeaturesNodelet::diagnose);
+  // A wall timer: it runs before /clock starts (bag playback) and while the subscription is idle.
+  diagnostic_timer_ = getNodeHandle().createWallTimer(ros::WallDuration(1.0),
+                                                      [this](const ros::WallTimerEvent&) { updater_->update(); });
+
   std::lock_guard<std::mutex> lock(connect_mutex_);
   ros::SubscriberStatusCallback cb = std::bind(&LaserFeaturesNodelet::connectCb, this);
   pub_ = getNodeHandle().advertise<semantic_places::LaserFeatures>("features", 10, cb, cb);
@@ -82,8 +107,60 @@ void LaserFeaturesNodelet::connectCb()
   }
 }
 
+void LaserFeaturesNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  std::size_t published = 0, skipped = 0;
+  double sum = 0.0, worst = 0.0, span = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    const ros::WallTime now = ros::WallTime::now();
+    span = std::max((now - window_start_).toSec(), 1e-9);
+    published = window_published_;
+    skipped = window_skipped_;
+    sum = window_time_sum_;
+    worst = window_time_max_;
+    window_published_ = window_skipped_ = 0;
+    window_time_sum_ = window_time_max_ = 0.0;
+    window_start_ = now;
+  }
+  const bool lazy_idle = pub_.getNumSubscribers() == 0;
+  if (lazy_idle)
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle: no subscriber on features");
+  }
+  else if (skipped > 0)
+  {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "%zu of %zu scans skipped (bad scans)", skipped,
+                  skipped + published);
+  }
+  else if (published == 0)
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no scan received");
+  }
+  else
+  {
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+  }
+  stat.add("features published", published);
+  stat.add("scans skipped", skipped);
+  stat.add("scans skipped since start", skipped_);
+  stat.add("rate (Hz)", static_cast<double>(published) / span);
+  stat.add("mean extraction time (ms)",
+           published + skipped > 0 ? 1e3 * sum / static_cast<double>(published + skipped) : 0.0);
+  stat.add("max extraction time (ms)", 1e3 * worst);
+}
+
 void LaserFeaturesNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto account = [this, t0](bool published)
+  {
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++(published ? window_published_ : window_skipped_);
+    window_time_sum_ += dt;
+    window_time_max_ = std::max(window_time_max_, dt);
+  };
   LaserScan scan;
   fromRosScan(*msg, &scan);
   if (std::isfinite(scan.range_max) && policy_.max_range > scan.range_max)
@@ -101,6 +178,7 @@ void LaserFeaturesNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
     ++skipped_;
     NODELET_WARN_THROTTLE(5.0, "skipping scan (frame '%s', %zu beams): %s (%zu skipped so far)",
                           msg->header.frame_id.c_str(), msg->ranges.size(), error.c_str(), skipped_);
+    account(false);
     return;
   }
   out->header = msg->header;
@@ -113,6 +191,7 @@ void LaserFeaturesNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
       names_sent_ = true;
     }
   }
+  account(true);
   pub_.publish(out);
 }
 

@@ -175,6 +175,31 @@ TEST_F(BadInput, NodeletsSkipBadScansAndKeepAnsweringGoodOnes)
     EXPECT_EQ(places_.count(t), 0u) << "a /place answer to an unusable scan (stamp " << t << " ns)";
     EXPECT_EQ(features_.count(t), 0u) << "a /features answer to an unusable scan (stamp " << t << " ns)";
   }
+  // The LaserFeatures diagnostics count the skipped scans (3 rounds of 3 unusable scans) and warn about them.
+  long skipped_since_start = -1;
+  bool warned = false;
+  ros::Subscriber diag_sub = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 100,
+      [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
+      {
+        for (const auto& status : msg->status)
+        {
+          if (status.name.find("laser features") == std::string::npos)
+          {
+            continue;
+          }
+          warned = warned || status.level == diagnostic_msgs::DiagnosticStatus::WARN;
+          for (const auto& kv : status.values)
+          {
+            if (kv.key == "scans skipped since start")
+            {
+              skipped_since_start = std::max(skipped_since_start, std::stol(kv.value));
+            }
+          }
+        }
+      });
+  EXPECT_TRUE(spinUntil([&] { return skipped_since_start >= 9 && warned; }, 5.0))
+      << "LaserFeatures diagnostics: skipped " << skipped_since_start << ", warned " << warned;
 }
 
 // The LaserFeatures nodelet -> place_classifier_node (use_scan false) path gives the labels and probabilities of the

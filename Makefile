@@ -51,6 +51,7 @@ test: deps build
 	rm -rf $(WS)/build/test_results
 	mkdir -p $(WS)/ros_home/log
 	-bash dev/run_checks.sh $(WS)/build/test_results/static_checks
+	-bash dev/check_install.sh $(WS)/build/test_results/static_checks
 	$(SETUP) && $(TEST_ENV) $(CATKIN) run_tests -j1
 	@catkin_test_results --verbose $(WS)/build/test_results > $(WS)/test_summary.txt; rc=$$?; \
 	  cat $(WS)/test_summary.txt; \

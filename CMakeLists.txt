@@ -13,6 +13,7 @@ find_package(catkin REQUIRED COMPONENTS
   cv_bridge
   diagnostic_msgs
   diagnostic_updater
+  dynamic_reconfigure
   geometry_msgs
   image_geometry
   image_transport
@@ -54,13 +55,15 @@ add_message_files(FILES
 # Services of the localizer (issue 5), if any.
 #   [localization messages]
 generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
+# Live-tunable parameters (cfg/*.cfg -> <pkg>/<Name>Config.h); before catkin_package().
+generate_dynamic_reconfigure_options(cfg/PlaceClassifier.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS cv_bridge diagnostic_msgs diagnostic_updater geometry_msgs image_geometry image_transport map_msgs
-    message_runtime nav_msgs nodelet pcl_conversions pluginlib rosbag roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
-    tf2 tf2_geometry_msgs tf2_msgs tf2_ros visualization_msgs
+  CATKIN_DEPENDS cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs image_geometry
+    image_transport map_msgs message_runtime nav_msgs nodelet pcl_conversions pluginlib rosbag roscpp rosgraph_msgs
+    sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_msgs tf2_ros visualization_msgs
 )
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -114,7 +117,8 @@ add_library(${PROJECT_NAME}_nodelets
 )
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(${PROJECT_NAME}_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+  ${PROJECT_NAME}_gencfg)
 set_target_properties(${PROJECT_NAME}_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 set(SEMANTIC_PLACES_NODES laser_features_node place_accuracy_node place_classifier_node)
 foreach(node ${SEMANTIC_PLACES_NODES})

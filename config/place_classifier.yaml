@@ -12,8 +12,17 @@ use_scan: true
 # Unit: none (bool). Default: false
 hmm_use_probabilities: false
 
-# Odometry frame (REP 105) of the MOVE/STAY decision: the odom_frame -> base_frame displacement between two
-# updates, compared with the model's hmm thresholds. Without that transform in tf the step counts as MOVE.
+# HMM motion rule (live-tunable with dynamic_reconfigure, cfg/PlaceClassifier.cfg, as is hmm_use_probabilities).
+# move_step: metres of travel per MOVE prediction (0: one MOVE per update that moved more than move_threshold or
+# turned more than move_threshold_rad, Rottmann et al.). A negative value keeps the model's own value (its hmm
+# section: move_step_m, move_threshold_m, move_threshold_rad), which is what you want unless you are tuning.
+# Unit: m (move_step, move_threshold), rad (move_threshold_rad). Ranges: [-1, 10], [-1, 5], [-1, 3.15]. Default: -1
+move_step: -1.0
+move_threshold: -1.0
+move_threshold_rad: -1.0
+
+# Odometry frame (REP 105) of the HMM's motion: the odom_frame -> base_frame displacement between two updates.
+# Without that transform in tf the update counts as one MOVE.
 # Unit: frame id. Default: odom
 odom_frame: odom
 

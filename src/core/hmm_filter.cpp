@@ -361,6 +361,25 @@ void HmmFilter::updateSoftSteps(std::size_t moves, const double* probabilities)
   correct(softLikelihood(probabilities));
 }
 
+bool HmmFilter::setMotion(double move_threshold_m, double move_threshold_rad, double move_step_m)
+{
+  for (double v : {move_threshold_m, move_threshold_rad, move_step_m})
+  {
+    if (!std::isfinite(v) || v < 0.0)
+    {
+      return false;
+    }
+  }
+  model_.move_threshold_m = move_threshold_m;
+  model_.move_threshold_rad = move_threshold_rad;
+  if (model_.move_step_m != move_step_m)
+  {
+    travelled_ = 0.0;  // the remainder was counted in other steps
+  }
+  model_.move_step_m = move_step_m;
+  return true;
+}
+
 std::size_t HmmFilter::movesFromMotion(double dx, double dy, double dtheta)
 {
   if (!std::isfinite(dx) || !std::isfinite(dy) || !std::isfinite(dtheta))

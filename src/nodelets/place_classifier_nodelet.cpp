@@ -5,11 +5,13 @@
 // probability as text above base_frame, and the robot's path in odom_frame coloured by the label at each point.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <semantic_places/LaserFeatures.h>
 #include <semantic_places/PlaceClassification.h>
+#include <semantic_places/PlaceClassifierConfig.h>
 #include <semantic_places/core/hmm_filter.h>
 #include <semantic_places/core/place_classifier.h>
 #include <semantic_places/ros/scan_conversion.h>
@@ -83,6 +85,8 @@ private:
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
   void featuresCb(const semantic_places::LaserFeatures::ConstPtr& msg);
   bool resetCb(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  /// dynamic_reconfigure (cfg/PlaceClassifier.cfg): HMM soft/hard and the motion rule; negative = the model's.
+  void reconfigureCb(semantic_places::PlaceClassifierConfig& config, uint32_t level);
   /// Filters the estimate (or copies it when there is no HMM) and publishes the message for header.
   void publish(const std_msgs::Header& header, const PlaceEstimate& estimate);
   /// The odom_frame -> base_frame pose (x, y, yaw) at stamp, else the latest one; false without tf.
@@ -109,6 +113,9 @@ private:
   std::string base_frame_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  using ReconfigureServer = dynamic_reconfigure::Server<semantic_places::PlaceClassifierConfig>;
+  std::unique_ptr<ReconfigureServer> reconfigure_server_;
+  boost::recursive_mutex reconfigure_mutex_;
   bool have_last_pose_ = false;
   double last_x_ = 0.0;
   double last_y_ = 0.0;
@@ -237,6 +244,14 @@ void PlaceClassifierNodelet::onInit()
   diagnostic_timer_ =
       nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { updater_->update(); });
   reset_srv_ = pnh.advertiseService("reset", &PlaceClassifierNodelet::resetCb, this);
+  if (use_hmm_)
+  {
+    // Reads ~hmm_use_probabilities, ~move_step, ~move_threshold(_rad) (clamped to the .cfg ranges) and calls
+    // reconfigureCb once now.
+    reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
+    reconfigure_server_->setCallback([this](semantic_places::PlaceClassifierConfig& config, uint32_t level)
+                                     { reconfigureCb(config, level); });
+  }
   if (use_scan)
   {
     sub_ = nh.subscribe("scan", 10, &PlaceClassifierNodelet::scanCb, this);
@@ -329,6 +344,25 @@ void PlaceClassifierNodelet::processingDiagnostic(diagnostic_updater::Diagnostic
   window_max_ms_ = 0.0;
   window_count_ = 0;
   window_skipped_ = bad;
+}
+
+void PlaceClassifierNodelet::reconfigureCb(semantic_places::PlaceClassifierConfig& config, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(filter_mutex_);
+  const HmmModel& own = *classifier_.model().hmm;  // use_hmm_ guarantees it
+  const double threshold = config.move_threshold < 0.0 ? own.move_threshold_m : config.move_threshold;
+  const double threshold_rad = config.move_threshold_rad < 0.0 ? own.move_threshold_rad : config.move_threshold_rad;
+  const double step = config.move_step < 0.0 ? own.move_step_m : config.move_step;
+  if (!filter_.setMotion(threshold, threshold_rad, step))
+  {
+    NODELET_ERROR("reconfigure: motion settings %g m, %g rad, step %g m refused", threshold, threshold_rad, step);
+    return;
+  }
+  hmm_use_probabilities_ = config.hmm_use_probabilities;
+  const std::string rule = step > 0.0 ? "one MOVE per " + std::to_string(step) + " m travelled"
+                                      : "one MOVE per update above " + std::to_string(threshold) + " m or " +
+                                            std::to_string(threshold_rad) + " rad";
+  NODELET_INFO("HMM: %s labels; %s", hmm_use_probabilities_ ? "soft (probabilities)" : "hard", rule.c_str());
 }
 
 bool PlaceClassifierNodelet::resetCb(std_srvs::Empty::Request& /*request*/, std_srvs::Empty::Response& /*response*/)

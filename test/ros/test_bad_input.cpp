@@ -4,6 +4,7 @@
 // The good scan is a 360-beam scan of a 4 m x 6 m rectangular room from its centre (what the model was trained on).
 // Every scan carries its own stamp, so each /place and /features message names the scan it answers.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <semantic_places/LaserFeatures.h>
@@ -358,6 +359,45 @@ TEST_F(BadInput, AnswersEveryScanAt40Hz)
 }
 
 }  // namespace
+
+// dynamic_reconfigure of the classifier's HMM knobs: values within range are taken, out-of-range ones clamped to
+// cfg/PlaceClassifier.cfg, and the classifier keeps answering scans.
+TEST_F(BadInput, ReconfigureTakesAndClampsTheHmmKnobs)
+{
+  const sensor_msgs::LaserScan good = roomScan(360, 4.0, 6.0);
+  ASSERT_TRUE(handshake(good)) << "no /place and /features answer to a good scan within 30 s";
+  ASSERT_TRUE(ros::service::waitForService("/place_classifier/set_parameters", ros::Duration(10.0)));
+  const auto set = [](const std::string& name, double value, double* echoed)
+  {
+    dynamic_reconfigure::Reconfigure srv;
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+    if (!ros::service::call("/place_classifier/set_parameters", srv))
+    {
+      return false;
+    }
+    for (const auto& d : srv.response.config.doubles)
+    {
+      if (d.name == name)
+      {
+        *echoed = d.value;
+        return true;
+      }
+    }
+    return false;
+  };
+  double echoed = 0.0;
+  ASSERT_TRUE(set("move_step", 0.5, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.5);
+  ASSERT_TRUE(set("move_step", 100.0, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 10.0);  // clamped to the .cfg maximum
+  ASSERT_TRUE(set("move_threshold", -5.0, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, -1.0);  // clamped to the minimum: the model's value
+  const uint64_t t = send(good);
+  EXPECT_TRUE(spinUntil([&] { return places_.count(t) > 0; }, 10.0)) << "no /place after reconfiguring";
+}
 
 int main(int argc, char** argv)
 {

@@ -325,6 +325,26 @@ TEST(HmmFilter, MovesFromMotionAccumulatesTravelPerStep)
   EXPECT_EQ(f.movesFromMotion(0.01, 0.0, 0.0), 1u);
 }
 
+TEST(HmmFilter, SetMotionChangesTheStepRuleOnly)
+{
+  HmmModel m = twoClass();
+  HmmFilter f(m);
+  f.update(HmmAction::MOVE, 0);
+  const std::vector<double> belief = f.belief();
+  EXPECT_FALSE(f.setMotion(0.1, -1.0, 0.5));
+  EXPECT_FALSE(f.setMotion(0.1, 0.1, std::nan("")));
+  EXPECT_EQ(f.model().move_step_m, 0.0);
+  ASSERT_TRUE(f.setMotion(0.1, 0.2, 0.5));
+  EXPECT_EQ(f.belief(), belief);
+  EXPECT_EQ(f.model().move_threshold_m, 0.1);
+  EXPECT_EQ(f.model().move_threshold_rad, 0.2);
+  EXPECT_EQ(f.movesFromMotion(0.4, 0.0, 0.0), 0u);
+  EXPECT_EQ(f.movesFromMotion(0.6, 0.0, 0.0), 2u);  // 1.0 m = two steps of 0.5 m
+  ASSERT_TRUE(f.setMotion(0.1, 0.2, 0.0));          // back to the paper's rule: one MOVE above 0.1 m
+  EXPECT_EQ(f.movesFromMotion(0.05, 0.0, 0.0), 0u);
+  EXPECT_EQ(f.movesFromMotion(0.6, 0.0, 0.0), 1u);
+}
+
 TEST(HmmFilter, UpdateStepsChainsTheMovePredictions)
 {
   // Two MOVEs then the observation: the prior is T^T T^T Bel, by hand for the two-class model.

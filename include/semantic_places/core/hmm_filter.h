@@ -96,6 +96,12 @@ public:
   /// updateSoft() with `moves` MOVE predictions in a row (0: one STAY prediction).
   void updateSoftSteps(std::size_t moves, const double* probabilities);
 
+  /**
+   * Changes how motion becomes MOVE predictions (the model's move_threshold_m, move_threshold_rad, move_step_m; see
+   * HmmModel) without touching the belief. False, and nothing changed, unless all three are finite and >= 0.
+   */
+  bool setMotion(double move_threshold_m, double move_threshold_rad, double move_step_m);
+
   /// Bel(xi_t), K values summing to 1 (empty when not valid()).
   const std::vector<double>& belief() const
   {

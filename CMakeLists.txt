@@ -166,6 +166,20 @@ endforeach()
 # =====================================================================================================================
 # Dempster-Shafer fusion and room segmentation (issue 8): ROS-free library, nodelet library, tools, tests.
 # [fusion begin]
+# -- room segmentation
+# ROS-free segmentation library (OpenCV): room_segmentation.h. --no-undefined: no ROS symbol can slip in.
+add_library(${PROJECT_NAME}_segmentation SHARED
+  src/core/room_segmentation.cpp
+)
+target_include_directories(${PROJECT_NAME}_segmentation PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_segmentation PUBLIC ${PROJECT_NAME}_core ${OpenCV_LIBS})
+set_target_properties(${PROJECT_NAME}_segmentation PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+install(TARGETS ${PROJECT_NAME}_segmentation
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# -- end of room segmentation
 # [fusion end]
 
 # ---------------------------------------------------------------------------------------------------------------------

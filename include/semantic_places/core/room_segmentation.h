@@ -78,6 +78,9 @@ struct SegmentationConfig
   double door_width = 1.0;        ///< m, kDoors without door input: passages narrower than this are closed
   double door_thickness = 0.15;   ///< m, width of the closing line drawn over a DoorSegment
   double min_region_area = 0.25;  ///< m^2, free parts no seed reaches and smaller than this are left unlabelled (0)
+  /// m^2, segments smaller than this are merged into the neighbour sharing the longest border (0 = off, as in the
+  /// papers; our addition against the oversegmentation of furnished rooms)
+  double merge_area = 0.0;
 
   // Corridor rules (Siemiatkowska et al. Sec. 3): a room is a corridor when its polygon (contour simplified by
   // Douglas-Peucker with polygon_epsilon) satisfies max_side >= corridor_min_side AND (span_ratio >=
@@ -212,7 +215,7 @@ bool scoreSegmentation(const cv::Mat& gt_labels, const cv::Mat& seg_labels, int 
 
 /**
  * Ground-truth rooms from a ground-truth segmentation image (../shared/data/segmentation/README.md): grey > 250 is
- * room space, flood-filled with 8-connectivity; each region gets an id 1..N (row-major order of first cell).
+ * room space, flood-filled with 8-connectivity; each region gets its own id 1..N.
  * @param grey CV_8UC1.
  * @return CV_32SC1 ids, 0 = boundary.
  */

@@ -179,6 +179,29 @@ install(TARGETS ${PROJECT_NAME}_segmentation
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+# Tools: segment_rooms (map YAML -> colour PNG + room-id PNG), evaluate_segmentation (Bormann et al.'s metric).
+set(SEMANTIC_PLACES_SEGMENTATION_TOOLS segment_rooms evaluate_segmentation)
+foreach(tool ${SEMANTIC_PLACES_SEGMENTATION_TOOLS})
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_core
+    yaml-cpp nlohmann_json::nlohmann_json)
+endforeach()
+# bench_segmentation: all methods on all ground-truth maps (dev/experiments/segmentation.md).
+add_executable(bench_segmentation src/bench/bench_segmentation.cpp)
+target_link_libraries(bench_segmentation ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_core)
+install(TARGETS ${SEMANTIC_PLACES_SEGMENTATION_TOOLS} bench_segmentation
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_room_segmentation test/unit/test_room_segmentation.cpp)
+  target_link_libraries(test_room_segmentation ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_core GTest::gtest_main)
+  # The segmentation tools as a user runs them: --help, exit 2 naming the file, no partial output.
+  catkin_add_gtest(test_segmentation_tools test/unit/test_segmentation_tools.cpp)
+  target_compile_definitions(test_segmentation_tools PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_link_libraries(test_segmentation_tools ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_core GTest::gtest_main)
+  add_dependencies(test_segmentation_tools ${SEMANTIC_PLACES_SEGMENTATION_TOOLS})
+endif()
 # -- end of room segmentation
 # [fusion end]
 

@@ -342,6 +342,18 @@ bool parseSegmentationMethod(const std::string& name, SegmentationMethod* method
   return false;
 }
 
+DoorSegment doorAcrossOpening(double x, double y, double yaw, double width)
+{
+  const double hx = -std::sin(yaw) * 0.5 * width;
+  const double hy = std::cos(yaw) * 0.5 * width;
+  DoorSegment d;
+  d.x1 = x - hx;
+  d.y1 = y - hy;
+  d.x2 = x + hx;
+  d.y2 = y + hy;
+  return d;
+}
+
 bool SegmentationConfig::validate(std::string* error) const
 {
   const auto bad = [error](const std::string& name, const std::string& why)

@@ -69,13 +69,19 @@ struct DoorSegment
   double y2 = 0.0;
 };
 
+/**
+ * The segment across a door opening given as generate_world's doors.yaml and DoorDetection give it: centre (x, y) on
+ * the wall, yaw = wall normal, clear width; the jambs are (x, y) +- width / 2 (-sin yaw, cos yaw).
+ */
+DoorSegment doorAcrossOpening(double x, double y, double yaw, double width);
+
 /// Parameters of segmentRooms(); defaults are ipa_room_segmentation's for 0.05 m maps unless noted.
 struct SegmentationConfig
 {
-  SegmentationMethod method = SegmentationMethod::kMorphological;
-  double room_area_min = 1.0;     ///< m^2, smallest seed / room (ipa: room_lower_limit_*)
+  SegmentationMethod method = SegmentationMethod::kDoors;  ///< best measured (dev/experiments/segmentation.md)
+  double room_area_min = 1.0;                              ///< m^2, smallest seed / room (ipa: room_lower_limit_*)
   double room_area_max = 47.0;    ///< m^2, largest seed area taken during erosion / thresholding (ipa: 47 / 163)
-  double door_width = 1.0;        ///< m, kDoors without door input: passages narrower than this are closed
+  double door_width = 1.3;        ///< m, kDoors without door input: passages narrower than this are closed
   double door_thickness = 0.15;   ///< m, width of the closing line drawn over a DoorSegment
   double min_region_area = 0.25;  ///< m^2, free parts no seed reaches and smaller than this are left unlabelled (0)
   /// m^2, segments smaller than this are merged into the neighbour sharing the longest border (0 = off, as in the

@@ -180,7 +180,7 @@ install(TARGETS ${PROJECT_NAME}_segmentation
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 # Tools: segment_rooms (map YAML -> colour PNG + room-id PNG), evaluate_segmentation (Bormann et al.'s metric).
-set(SEMANTIC_PLACES_SEGMENTATION_TOOLS segment_rooms evaluate_segmentation)
+set(SEMANTIC_PLACES_SEGMENTATION_TOOLS evaluate_segmentation segment_rooms)
 foreach(tool ${SEMANTIC_PLACES_SEGMENTATION_TOOLS})
   add_executable(${tool} src/tools/${tool}.cpp)
   target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_core
@@ -189,7 +189,7 @@ endforeach()
 # bench_segmentation: all methods on all ground-truth maps (dev/experiments/segmentation.md).
 add_executable(bench_segmentation src/bench/bench_segmentation.cpp)
 target_link_libraries(bench_segmentation ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_core)
-install(TARGETS ${SEMANTIC_PLACES_SEGMENTATION_TOOLS} bench_segmentation
+install(TARGETS bench_segmentation ${SEMANTIC_PLACES_SEGMENTATION_TOOLS}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)

@@ -1,6 +1,7 @@
 // bench_segmentation: every segmentation method on every ground-truth map of ../shared/data/segmentation (with and
 // without furniture); prints a Markdown table of Bormann et al.'s recall / precision per map, the means and the time.
-// Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT = method[:door_width[:merge_area]], e.g. doors:1.3:0.
+// Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT = method[:door_width[:merge_area[:fill_obstacle_area]]],
+// e.g. doors:1.3:0:0 (the paper's door segmentation without our additions); omitted fields keep the defaults.
 // DATA_DIR defaults to $SEMANTIC_PLACES_DATA/segmentation.
 #include <chrono>
 #include <cstdio>
@@ -33,9 +34,11 @@ bool parseVariant(const std::string& text, Variant* v)
   std::string method;
   std::string width;
   std::string merge;
+  std::string fill;
   std::getline(ss, method, ':');
   std::getline(ss, width, ':');
   std::getline(ss, merge, ':');
+  std::getline(ss, fill, ':');
   if (!parseSegmentationMethod(method, &v->config.method))
   {
     return false;
@@ -52,6 +55,10 @@ bool parseVariant(const std::string& text, Variant* v)
   {
     v->config.merge_area = std::atof(merge.c_str());
   }
+  if (!fill.empty())
+  {
+    v->config.fill_obstacle_area = std::atof(fill.c_str());
+  }
   v->name = text;
   return true;
 }
@@ -63,7 +70,7 @@ int main(int argc, char** argv)
   std::string dir = argc > 1 ? argv[1] : (env ? std::string(env) + "/segmentation" : std::string());
   if (dir.empty())
   {
-    std::cerr << "usage: bench_segmentation DATA_DIR [method[:door_width[:merge_area]] ...]\n";
+    std::cerr << "usage: bench_segmentation DATA_DIR [method[:door_width[:merge_area[:fill_obstacle_area]]] ...]\n";
     return 2;
   }
   std::vector<Variant> variants;

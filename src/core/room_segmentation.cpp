@@ -301,6 +301,39 @@ void mergeSmallSegments(cv::Mat* labels, std::size_t merge_cells)
   }
 }
 
+/// Sets free every 8-connected obstacle part with fewer than max_cells cells that does not touch the image border.
+void fillSmallObstacles(cv::Mat* free, std::size_t max_cells)
+{
+  cv::Mat obstacles = *free == 0;
+  cv::Mat comp;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(obstacles, comp, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> fill(static_cast<std::size_t>(n), 0);
+  for (int i = 1; i < n; ++i)
+  {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT);
+    const int y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH);
+    const int h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool border = x == 0 || y == 0 || x + w == free->cols || y + h == free->rows;
+    fill[static_cast<std::size_t>(i)] =
+        !border && static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) < max_cells ? 1 : 0;
+  }
+  for (int r = 0; r < comp.rows; ++r)
+  {
+    const int32_t* c = comp.ptr<int32_t>(r);
+    uint8_t* f = free->ptr<uint8_t>(r);
+    for (int col = 0; col < comp.cols; ++col)
+    {
+      if (fill[static_cast<std::size_t>(c[col])] != 0)
+      {
+        f[col] = 255;
+      }
+    }
+  }
+}
+
 /// Deterministic, well-separated colour of a room id (golden-ratio hue steps).
 cv::Vec3b colourOf(int id)
 {
@@ -384,6 +417,10 @@ bool SegmentationConfig::validate(std::string* error) const
   if (!(std::isfinite(merge_area) && merge_area >= 0.0))
   {
     return bad("merge_area", "must be >= 0 m^2");
+  }
+  if (!(std::isfinite(fill_obstacle_area) && fill_obstacle_area >= 0.0))
+  {
+    return bad("fill_obstacle_area", "must be >= 0 m^2");
   }
   if (!(std::isfinite(polygon_epsilon) && polygon_epsilon >= 0.0))
   {
@@ -648,8 +685,8 @@ bool segmentRooms(const OccupancyGridInput& grid, const SegmentationConfig& conf
     *error = "the doorway mask must be CV_8UC1 of the grid's size";
     return false;
   }
-  cv::Mat free = grid.free != 0;
-  if (cv::countNonZero(free) == 0)
+  const cv::Mat original_free = grid.free != 0;
+  if (cv::countNonZero(original_free) == 0)
   {
     *error = "no free cells in the occupancy grid";
     return false;
@@ -658,6 +695,11 @@ bool segmentRooms(const OccupancyGridInput& grid, const SegmentationConfig& conf
   const double cell_area = res * res;
   const auto cells_of = [cell_area](double area)
   { return static_cast<std::size_t>(std::ceil(area / cell_area - 1e-9)); };
+  cv::Mat free = original_free.clone();
+  if (config.fill_obstacle_area > 0.0)
+  {
+    fillSmallObstacles(&free, cells_of(config.fill_obstacle_area));
+  }
 
   // Close the given doors (as obstacle lines across the opening) and the doorway cells.
   cv::Mat closed = free.clone();
@@ -694,6 +736,7 @@ bool segmentRooms(const OccupancyGridInput& grid, const SegmentationConfig& conf
   }
   cv::Mat labels = growRegions(free, seeds, cells_of(config.min_region_area));
   mergeSmallSegments(&labels, cells_of(config.merge_area));
+  labels.setTo(0, original_free == 0);
   *out = RoomSegmentation::fromLabels(labels, grid, config);
   return true;
 }

@@ -129,6 +129,8 @@ int main(int argc, char** argv)
               "free = luma grey of the map image > V (0-255; ipa's convention for its maps is 250); default: the "
               "YAML's thresholds, as map_server (which averages alpha into grey on LA / RGBA images)");
   args.option("merge-area", "M2", "merge segments smaller than this into their neighbour (m^2, 0 = off)", "0");
+  args.option("fill-obstacle-area", "M2",
+              "obstacles smaller than this (furniture legs, posts) do not split rooms (m^2, 0 = off)", "0.1");
   int exit_code = tools::EXIT_OK;
   if (!args.parse(argc, argv, &exit_code))
   {
@@ -151,7 +153,8 @@ int main(int argc, char** argv)
     return bad("--method must be morphological, distance or doors, got '" + args.get("method") + "'");
   }
   if (!args.getDouble("door-width", &config.door_width) || !args.getDouble("room-area-min", &config.room_area_min) ||
-      !args.getDouble("room-area-max", &config.room_area_max) || !args.getDouble("merge-area", &config.merge_area))
+      !args.getDouble("room-area-max", &config.room_area_max) || !args.getDouble("merge-area", &config.merge_area) ||
+      !args.getDouble("fill-obstacle-area", &config.fill_obstacle_area))
   {
     return tools::EXIT_BAD_INPUT;
   }

@@ -195,6 +195,10 @@ TEST(RoomSegmentation, InvalidParametersAreNamed)
   c.merge_area = -1.0;
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("merge_area"), std::string::npos) << error;
+  c = SegmentationConfig();
+  c.fill_obstacle_area = std::nan("");
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("fill_obstacle_area"), std::string::npos) << error;
   SegmentationMethod m = SegmentationMethod::kDoors;
   EXPECT_TRUE(parseSegmentationMethod("distance", &m));
   EXPECT_EQ(m, SegmentationMethod::kDistance);
@@ -220,6 +224,32 @@ TEST(RoomSegmentation, SmallSegmentsAreMergedIntoTheirLongestNeighbour)
   ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
   ASSERT_EQ(seg.rooms().size(), 1u);
   EXPECT_NEAR(seg.rooms()[0].area, 16.0 + 2.25 + 0.2 * 0.9, 1e-9);
+}
+
+TEST(RoomSegmentation, SmallFreeStandingObstaclesDoNotSplitARoom)
+{
+  // A 6 m x 2.4 m room with a 0.3 m x 0.3 m post in its middle: the passages beside the post (1.05 m) are narrower
+  // than the 1.3 m door width, so the paper's door segmentation splits the room; fill_obstacle_area 0.1 m^2 ignores
+  // the 0.09 m^2 post while segmenting and leaves it an obstacle (0) in the result.
+  OccupancyGridInput g;
+  g.free = cv::Mat::zeros(static_cast<int>(std::lround(2.8 / RES)), static_cast<int>(std::lround(6.4 / RES)), CV_8UC1);
+  g.resolution = RES;
+  carve(&g.free, 0.2, 0.2, 6.2, 2.6);
+  g.free(cv::Rect(static_cast<int>(std::lround(3.05 / RES)), static_cast<int>(std::lround(1.25 / RES)), 6, 6)).setTo(0);
+  SegmentationConfig c = configFor(SegmentationMethod::kDoors);
+  c.fill_obstacle_area = 0.0;
+  RoomSegmentation seg;
+  std::string error;
+  ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
+  EXPECT_EQ(seg.rooms().size(), 2u);
+  c.fill_obstacle_area = 0.1;
+  ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
+  ASSERT_EQ(seg.rooms().size(), 1u);
+  EXPECT_EQ(seg.roomAt(3.2, 1.4), 0);  // the post
+  EXPECT_NEAR(seg.rooms()[0].area, 6.0 * 2.4 - 0.09, 1e-9);
+  c.fill_obstacle_area = 0.05;  // smaller than the post: it splits again
+  ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
+  EXPECT_EQ(seg.rooms().size(), 2u);
 }
 
 TEST(RoomSegmentation, WorldCoordinatesFollowTheOrigin)
@@ -324,7 +354,7 @@ TEST(SegmentationScore, GroundTruthRoomsAreWhiteRegionsBetweenLines)
 
 namespace
 {
-/// Mean recall / precision of the default configuration (doors, 1.3 m) on the ten ground-truth maps.
+/// Mean recall / precision of a configuration on the ten ground-truth maps.
 bool scoreRealMaps(const std::string& dir, bool furnished, const SegmentationConfig& config, double* recall,
                    double* precision)
 {
@@ -404,7 +434,8 @@ TEST(RealGroundTruth, DoorsMethodOnFurnishedMapsKeepsItsMeasuredFigures)
   double recall = 0.0;
   double precision = 0.0;
   ASSERT_TRUE(scoreRealMaps(dir, true, SegmentationConfig(), &recall, &precision));
-  // Below the 95 % recall target (furniture narrows passages inside rooms; see dev/experiments/segmentation.md).
-  EXPECT_GE(recall, 0.75);
+  // Measured 94.4 / 95.1: recall just below the 95 % target (furniture fixed to walls still narrows passages inside
+  // rooms, and furniture cells are never room cells; see dev/experiments/segmentation.md).
+  EXPECT_GE(recall, 0.94);
   EXPECT_GE(precision, 0.95);
 }

@@ -18,7 +18,9 @@
  *    door input, a geometric doorway finder closes every passage narrower than door_width (cells with clearance
  *    below door_width / 2 are removed, the parts left are the seeds).
  * Door detections and doorway cells, when given, are closed before any method runs (they are obstacles for the
- * seed search and free again for the region growing).
+ * seed search and free again for the region growing). Our additions, each off at 0: small free-standing obstacles
+ * are ignored while segmenting (fill_obstacle_area, default 0.1 m^2) and small segments are merged into a
+ * neighbour (merge_area, default 0).
  *
  * Grid convention (as LabelledMap and map_server): pixel (column c, row r), row 0 at the top of the image; its
  * centre is x = x0 + (c + 0.5) res, y = y0 + (H - r - 0.5) res in the grid frame, rotated by origin_yaw about
@@ -87,6 +89,10 @@ struct SegmentationConfig
   /// m^2, segments smaller than this are merged into the neighbour sharing the longest border (0 = off, as in the
   /// papers; our addition against the oversegmentation of furnished rooms)
   double merge_area = 0.0;
+  /// m^2, obstacles (8-connected, not touching the image border) smaller than this (table legs, chairs, posts) are
+  /// treated as free for the seed search and the region growing, and are obstacles (0) again in the result, so
+  /// that small free-standing furniture does not split rooms (0 = off, as in the papers; our addition)
+  double fill_obstacle_area = 0.1;
 
   // Corridor rules (Siemiatkowska et al. Sec. 3): a room is a corridor when its polygon (contour simplified by
   // Douglas-Peucker with polygon_epsilon) satisfies max_side >= corridor_min_side AND (span_ratio >=

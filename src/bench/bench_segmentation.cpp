@@ -3,6 +3,9 @@
 // Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT = method[:door_width[:merge_area[:fill_obstacle_area]]],
 // e.g. doors:1.3:0:0 (the paper's door segmentation without our additions); omitted fields keep the defaults.
 // DATA_DIR defaults to $SEMANTIC_PLACES_DATA/segmentation.
+// bench_segmentation --corridors MAP.yaml ...: the corridor rules against labelled maps (classes "corridor" and
+// "room"/others): each room of the default segmentation takes the majority class of its labelled cells (doorway and
+// unlabelled cells ignored); prints the confusion of is_corridor against it, by room count and by area.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -62,10 +65,81 @@ bool parseVariant(const std::string& text, Variant* v)
   v->name = text;
   return true;
 }
+int corridorBench(int argc, char** argv)
+{
+  std::printf(
+      "| map | rooms | corridor->corridor | corridor->room | room->corridor | room->room | area correct %% |\n"
+      "|---|---|---|---|---|---|---|\n");
+  std::size_t total[4] = {0, 0, 0, 0};
+  double area_ok = 0.0;
+  double area_all = 0.0;
+  for (int i = 2; i < argc; ++i)
+  {
+    LabelledMap map;
+    std::string error;
+    if (!LabelledMap::load(argv[i], &map, &error))
+    {
+      std::cerr << "bench_segmentation: " << error << "\n";
+      return 2;
+    }
+    const int corridor_id = map.classIdOf("corridor");
+    const int doorway_id = map.classIdOf("doorway");
+    OccupancyGridInput grid;
+    grid.free = map.states() == static_cast<int>(CellState::FREE);
+    grid.resolution = map.resolution();
+    RoomSegmentation seg;
+    if (!segmentRooms(grid, SegmentationConfig(), {}, cv::Mat(), &seg, &error))
+    {
+      std::cerr << "bench_segmentation: " << argv[i] << ": " << error << "\n";
+      return 1;
+    }
+    std::vector<std::size_t> n_corridor(seg.rooms().size() + 1, 0);
+    std::vector<std::size_t> n_other(seg.rooms().size() + 1, 0);
+    for (int r = 0; r < map.height(); ++r)
+    {
+      for (int c = 0; c < map.width(); ++c)
+      {
+        const int id = seg.roomAtCell(c, r);
+        const int cls = map.classId(c, r);
+        if (id > 0 && cls != 0 && cls != doorway_id)
+        {
+          ++(cls == corridor_id ? n_corridor : n_other)[static_cast<std::size_t>(id)];
+        }
+      }
+    }
+    std::size_t counts[4] = {0, 0, 0, 0};  // truth corridor/room x predicted corridor/room
+    for (const Room& room : seg.rooms())
+    {
+      const auto k = static_cast<std::size_t>(room.id);
+      if (n_corridor[k] + n_other[k] == 0)
+      {
+        continue;
+      }
+      const bool truth = n_corridor[k] > n_other[k];
+      ++counts[(truth ? 0 : 2) + (room.is_corridor ? 0 : 1)];
+      area_all += room.area;
+      area_ok += truth == room.is_corridor ? room.area : 0.0;
+    }
+    std::printf("| %s | %zu | %zu | %zu | %zu | %zu | |\n", argv[i], counts[0] + counts[1] + counts[2] + counts[3],
+                counts[0], counts[1], counts[2], counts[3]);
+    for (int k = 0; k < 4; ++k)
+    {
+      total[k] += counts[k];
+    }
+  }
+  std::printf("| **all** | %zu | %zu | %zu | %zu | %zu | %.1f |\n", total[0] + total[1] + total[2] + total[3], total[0],
+              total[1], total[2], total[3], area_all > 0.0 ? 100.0 * area_ok / area_all : 0.0);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
 {
+  if (argc > 1 && std::string(argv[1]) == "--corridors")
+  {
+    return corridorBench(argc, argv);
+  }
   const char* env = std::getenv("SEMANTIC_PLACES_DATA");
   std::string dir = argc > 1 ? argv[1] : (env ? std::string(env) + "/segmentation" : std::string());
   if (dir.empty())

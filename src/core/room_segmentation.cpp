@@ -422,6 +422,10 @@ bool SegmentationConfig::validate(std::string* error) const
   {
     return bad("fill_obstacle_area", "must be >= 0 m^2");
   }
+  if (!(std::isfinite(polygon_min_hole_area) && polygon_min_hole_area >= 0.0))
+  {
+    return bad("polygon_min_hole_area", "must be >= 0 m^2");
+  }
   if (!(std::isfinite(polygon_epsilon) && polygon_epsilon >= 0.0))
   {
     return bad("polygon_epsilon", "must be >= 0 m");
@@ -621,39 +625,66 @@ RoomSegmentation RoomSegmentation::fromLabels(const cv::Mat& labels, const Occup
     cv::Mat inner = mask(cv::Rect(1, 1, room.bbox.width, room.bbox.height));
     inner.setTo(255, roi_labels == room.id);
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    std::size_t best = 0;
+    std::vector<cv::Vec4i> hierarchy;
+    cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
+    int best = -1;
     double best_area = -1.0;
     for (std::size_t i = 0; i < contours.size(); ++i)
     {
+      if (hierarchy[i][3] >= 0)
+      {
+        continue;  // a hole
+      }
       const double a = std::abs(cv::contourArea(contours[i])) + static_cast<double>(contours[i].size());
       if (a > best_area)
       {
         best_area = a;
-        best = i;
+        best = static_cast<int>(i);
       }
     }
-    if (contours.empty())
+    if (best < 0)
     {
       continue;
     }
     const cv::Point offset(room.bbox.x - 1, room.bbox.y - 1);
-    room.contour = contours[best];
+    // Contour points are cell centres; the polygons run through them in the map frame.
+    const auto to_polygon = [&](const std::vector<cv::Point>& contour)
+    {
+      std::vector<cv::Point> simplified;
+      cv::approxPolyDP(contour, simplified, config.polygon_epsilon / res, true);
+      std::vector<Point2> polygon;
+      for (const cv::Point& p : simplified)
+      {
+        Point2 q;
+        s.cellToWorld(p.x + offset.x, p.y + offset.y, &q.x, &q.y);
+        polygon.push_back(q);
+      }
+      return polygon;
+    };
+    room.contour = contours[static_cast<std::size_t>(best)];
     for (cv::Point& p : room.contour)
     {
       p += offset;
     }
-    std::vector<cv::Point> simplified;
-    cv::approxPolyDP(room.contour, simplified, config.polygon_epsilon / res, true);
-    room.polygon.clear();
-    for (const cv::Point& p : simplified)
-    {
-      // Contour points are cell centres; the polygon runs through them in the map frame.
-      Point2 q;
-      s.cellToWorld(p.x, p.y, &q.x, &q.y);
-      room.polygon.push_back(q);
-    }
+    room.polygon = to_polygon(contours[static_cast<std::size_t>(best)]);
     room.shape = shapeOf(room.polygon.data(), room.polygon.size());
+    // Holes of at least polygon_min_hole_area (a block the corridor runs round) count in the perimeter and are taken
+    // off the area, so that the compactness p^2 / A (Eq. 1) of a ring-shaped corridor is that of the region, not of its
+    // outline.
+    for (int h = hierarchy[static_cast<std::size_t>(best)][2]; h >= 0; h = hierarchy[static_cast<std::size_t>(h)][0])
+    {
+      const std::vector<Point2> hole = to_polygon(contours[static_cast<std::size_t>(h)]);
+      const PolygonShape hole_shape = shapeOf(hole.data(), hole.size());
+      if (hole_shape.area < config.polygon_min_hole_area)
+      {
+        continue;  // furniture inside the room, not part of its outline
+      }
+      room.shape.perimeter += hole_shape.perimeter;
+      room.shape.area = std::max(0.0, room.shape.area - hole_shape.area);
+    }
+    room.shape.compactness =
+        room.shape.area > 0.0 ? std::min(SHAPE_RATIO_CAP, room.shape.perimeter * room.shape.perimeter / room.shape.area)
+                              : SHAPE_RATIO_CAP;
     // Siemiatkowska et al. Sec. 3: corridors from eccentricity (span ratio), compactness (Eq. 1) and longest side.
     room.is_corridor =
         room.shape.max_side >= config.corridor_min_side && (room.shape.span_ratio >= config.corridor_min_span_ratio ||

@@ -160,10 +160,35 @@ TEST(RoomSegmentation, CorridorWithRoomsIsFlaggedAsCorridor)
       ASSERT_NE(room, nullptr);
       EXPECT_FALSE(room->is_corridor);
       EXPECT_EQ(room->neighbours, std::vector<int>{corridor->id});
-      // A 4 m square: compactness p^2 / A = 16 (Eq. 1), span ratio 1.
+      // A 4 m square: compactness p^2 / A = 16 (Eq. 1).
       EXPECT_NEAR(room->shape.compactness, 16.0, 1.0);
     }
   }
+}
+
+TEST(RoomSegmentation, RingCorridorRoundABlockIsACorridor)
+{
+  // A 2 m wide corridor round a 6 m x 6 m block (outline 10 m x 10 m): the outline alone is a square (p^2 / A = 16),
+  // the region with its hole has p = 40 + 24 m, A = 64 m^2, p^2 / A = 64 >= 40.
+  OccupancyGridInput g;
+  g.free =
+      cv::Mat::zeros(static_cast<int>(std::lround(10.4 / RES)), static_cast<int>(std::lround(10.4 / RES)), CV_8UC1);
+  g.resolution = RES;
+  carve(&g.free, 0.2, 0.2, 10.2, 10.2);
+  g.free(cv::Rect(static_cast<int>(std::lround(2.2 / RES)), static_cast<int>(std::lround(2.2 / RES)),
+                  static_cast<int>(std::lround(6.0 / RES)), static_cast<int>(std::lround(6.0 / RES))))
+      .setTo(0);
+  RoomSegmentation seg;
+  std::string error;
+  ASSERT_TRUE(segmentRooms(g, configFor(SegmentationMethod::kDoors), {}, cv::Mat(), &seg, &error)) << error;
+  ASSERT_EQ(seg.rooms().size(), 1u);
+  const Room& ring = seg.rooms()[0];
+  EXPECT_NEAR(ring.area, 64.0, 1e-9);
+  EXPECT_NEAR(ring.shape.area, 64.0, 2.0);  // polygons through the boundary cell centres
+  EXPECT_NEAR(ring.shape.perimeter, 64.0, 1.5);
+  EXPECT_NEAR(ring.shape.compactness, 64.0, 4.0);
+  EXPECT_NEAR(ring.shape.span_ratio, std::sqrt(2.0), 0.05);  // diagonal / side of the outline
+  EXPECT_TRUE(ring.is_corridor);
 }
 
 TEST(RoomSegmentation, MapWithoutFreeCellsIsAClearError)
@@ -195,6 +220,10 @@ TEST(RoomSegmentation, InvalidParametersAreNamed)
   c.merge_area = -1.0;
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("merge_area"), std::string::npos) << error;
+  c = SegmentationConfig();
+  c.polygon_min_hole_area = -1.0;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("polygon_min_hole_area"), std::string::npos) << error;
   c = SegmentationConfig();
   c.fill_obstacle_area = std::nan("");
   EXPECT_FALSE(c.validate(&error));

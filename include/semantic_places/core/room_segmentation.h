@@ -99,6 +99,7 @@ struct SegmentationConfig
   // corridor_min_span_ratio OR compactness >= corridor_min_compactness). The paper names the three parameters but no
   // thresholds; these defaults are ours (documented in README).
   double polygon_epsilon = 0.15;           ///< m, Douglas-Peucker tolerance of the room polygon
+  double polygon_min_hole_area = 4.0;      ///< m^2, holes this large (not furniture) count in perimeter and area
   double corridor_min_side = 5.0;          ///< m, longest side of a corridor
   double corridor_min_span_ratio = 3.0;    ///< paper's "eccentricity": longest spanning line / minimum width
   double corridor_min_compactness = 40.0;  ///< p^2 / A (Eq. 1); a square is 16, a 1:8 rectangle 40.5
@@ -118,9 +119,11 @@ struct Room
   cv::Rect bbox;                   ///< pixels
   std::vector<cv::Point> contour;  ///< outer contour, pixels (largest part)
   std::vector<Point2> polygon;     ///< simplified contour in the map frame, m
-  PolygonShape shape;              ///< of polygon (area, perimeter, eccentricity, compactness, max_side, span_ratio)
-  bool is_corridor = false;        ///< corridor rules of SegmentationConfig
-  std::vector<int> neighbours;     ///< ids of the rooms sharing a door with this one, ascending
+  /// Shape of polygon (max_side, span_ratio = the paper's eccentricity, moment eccentricities); area, perimeter and
+  /// compactness p^2 / A also count the region's holes of at least polygon_min_hole_area (simplified the same way).
+  PolygonShape shape;
+  bool is_corridor = false;     ///< corridor rules of SegmentationConfig
+  std::vector<int> neighbours;  ///< ids of the rooms sharing a door with this one, ascending
 };
 
 /// The cells where two rooms touch (a door or doorway between them).

@@ -51,6 +51,7 @@ add_message_files(FILES
 #   [doors messages]
 # Messages of the semantic fusion (issue 8): add_message_files / add_service_files here.
 #   [fusion messages]
+add_service_files(FILES GetPlace.srv LoadMap.srv SaveMap.srv)
 # Services of the localizer (issue 5), if any.
 #   [localization messages]
 generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
@@ -180,6 +181,57 @@ install(TARGETS ${PROJECT_NAME}_segmentation
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
 # -- end of room segmentation
+# -- fusion engine and nodelet
+# ROS-free Dempster-Shafer engine and semantic map (ds_fusion.h, semantic_map.h). --no-undefined: no ROS symbol.
+add_library(${PROJECT_NAME}_fusion SHARED
+  src/core/ds_fusion.cpp
+  src/core/semantic_map.cpp
+)
+target_include_directories(${PROJECT_NAME}_fusion PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_fusion PUBLIC ${PROJECT_NAME}_core ${OpenCV_LIBS} PRIVATE yaml-cpp)
+set_target_properties(${PROJECT_NAME}_fusion PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+set(SEMANTIC_PLACES_FUSION_TOOLS evaluate_fusion learn_masses)
+foreach(tool ${SEMANTIC_PLACES_FUSION_TOOLS})
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_fusion ${PROJECT_NAME}_segmentation
+    ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+endforeach()
+add_executable(bench_fusion src/bench/bench_fusion.cpp)
+target_link_libraries(bench_fusion ${PROJECT_NAME}_fusion)
+install(TARGETS ${PROJECT_NAME}_fusion
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS bench_fusion ${SEMANTIC_PLACES_FUSION_TOOLS}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# The SemanticFusion nodelet (own library: loadable without the other areas' dependencies) and its node.
+add_library(${PROJECT_NAME}_fusion_nodelets src/nodelets/semantic_fusion_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_fusion_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_fusion_nodelets ${PROJECT_NAME}_fusion ${PROJECT_NAME}_segmentation
+  ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_fusion_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_fusion_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(semantic_fusion_node src/nodes/semantic_fusion_node.cpp)
+target_include_directories(semantic_fusion_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(semantic_fusion_node ${catkin_LIBRARIES})
+add_dependencies(semantic_fusion_node ${PROJECT_NAME}_fusion_nodelets)
+install(TARGETS ${PROJECT_NAME}_fusion_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS semantic_fusion_node
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_ds_fusion test_semantic_map)
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} ${PROJECT_NAME}_fusion GTest::gtest_main)
+  endforeach()
+endif()
+# -- end of fusion engine and nodelet
 # [fusion end]
 
 # ---------------------------------------------------------------------------------------------------------------------

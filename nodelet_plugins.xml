@@ -19,4 +19,14 @@
   <!-- [doors plugins] -->
   <!-- [vision plugins] -->
   <!-- [fusion plugins] -->
+  <library path="lib/libsemantic_places_fusion_nodelets">
+    <class name="semantic_places/SemanticFusion" type="semantic_places::SemanticFusionNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>
+        Dempster-Shafer room labelling (Siemiatkowska et al.): segments `map` into rooms, fuses `objects`, `place` and
+        the corridor rules per room, and publishes latched per-class layers layers/CLASS/{belief,plausibility,
+        uncertainty} (with _updates), `labels` markers and `segmentation`; services ~get_place, ~save_map, ~load_map.
+      </description>
+    </class>
+  </library>
 </class_libraries>

@@ -1,0 +1,78 @@
+# Parameters of the semantic_places/SemanticFusion nodelet (private, read once at start-up; a bad value is a fatal
+# error naming the parameter). ~masses (the ds_masses.yaml of learn_masses, required) is set by
+# launch/semantic_fusion.launch from its `masses` arg.
+
+# Combination rule of each class frame: dempster (Siemiatkowska et al. Eq. 5-9, Eq. 9 read as the conflict K) or
+# yager (the conflict goes to the whole frame; not associative). Default: dempster
+rule: dempster
+# Room decision: belief (argmax Bel = m_h, ties by BetP then by training places), pignistic (argmax BetP per class
+# frame) or full_frame (argmax BetP of the Dempster combination of all class frames refined to the full frame).
+# Default: belief
+decision: belief
+# Below this Bel (decision belief) a room stays "unknown". Unit: none, [0, 1]. Default: 0.0
+min_belief: 0.0
+
+# Object detections with a lower detector score are ignored. Unit: none, [0, 1]. Default: 0.5
+min_score: 0.5
+# Same-type detections closer than this (map frame) are one object instance, fused once. Unit: m. Default: 0.6
+association_radius: 0.6
+# Sightings of an instance before it is fused (single false alarms are not). Unit: count, >= 1. Default: 2
+min_sightings: 2
+# The object's room is looked up this far back from the object towards the camera, so that an object on a wall
+# is not put in the room behind the wall; an object seen through an open door still lands behind the door.
+# Unit: m, >= 0. Default: 0.3
+wall_margin: 0.3
+# An object outside every room goes to the nearest room cell within this distance. Unit: m, [0, 10]. Default: 0.5
+snap_radius: 0.5
+
+# Fuse the place classifier (`place`): per room the mean probabilities p of the scans taken there give
+# (w p, w (1 - p), 1 - w) to the fusion class of the same name, w = place_weight * n / (n + place_n0).
+# Unit: bool. Default: true
+use_place: true
+# Unit: none, [0, 1). Default: 0.5
+place_weight: 0.5
+# Unit: scans, >= 0. Default: 20.0
+place_n0: 20.0
+# Scans whose most probable class is one of these are not used (a doorway belongs to two rooms). Default: [doorway]
+place_ignore: [doorway]
+# Use the filtered (HMM) probabilities of `place` instead of the single-scan ones. Unit: bool. Default: true
+use_filtered_place: true
+
+# Fuse the corridor rules of the segmentation (eccentricity, compactness, longest side): a corridor gets
+# (c, 0, 1 - c) for corridor and (0, c, 1 - c) for the other classes, a room (0, c, 1 - c) for corridor; only for
+# rooms with at least one observation (a room never observed keeps m_uh = 1). Unit: bool. Default: true
+use_corridor_rules: true
+# c above. Unit: none, [0, 1). Default: 0.6
+corridor_mass: 0.6
+
+# Room segmentation of `map` (core/room_segmentation.h): doors (door detections on `doors` and a geometric doorway
+# finder), morphological or distance (Bormann et al.). Default: doors
+segmentation_method: doors
+# Unit: m^2. Defaults: 1.0, 47.0
+room_area_min: 1.0
+room_area_max: 47.0
+# Passages narrower than this are doorways for the geometric finder. Unit: m. Default: 1.0
+door_width: 1.0
+# Door detections below this confidence are ignored; detections closer than door_merge_distance to a known door
+# are the same door. A new door triggers a new segmentation after at most resegment_period.
+# Units: none, m, s. Defaults: 0.5, 0.5, 5.0
+min_door_confidence: 0.5
+door_merge_distance: 0.5
+resegment_period: 5.0
+# Map cells with an occupancy value in [0, free_threshold] are free. Unit: percent, [0, 100]. Default: 25
+free_threshold: 25
+
+# Frames (REP 105): the map frame of the layers and of the fusion, and the robot base (position of `place`).
+# Defaults: map, base_link
+map_frame: map
+base_frame: base_link
+# How long to wait for a transform of an input's stamp. Unit: s, [0, 5]. Default: 0.1
+tf_timeout: 0.1
+
+# Latched full layers are republished at most this often when they changed (partial updates go out at once on
+# <topic>_updates). Unit: s, > 0. Default: 5.0
+full_period: 5.0
+
+# Semantic map file of ~save_map / ~load_map with an empty path; loaded at start-up when it exists (the map survives
+# a restart). Empty: none. Default: ""
+map_file: ""

@@ -353,6 +353,14 @@ int main(int argc, char** argv)
         }
       }
     }
+    if (args.has("verbose"))
+    {
+      for (const auto& lm : map.landmarks())
+      {
+        std::cout << "  instance " << lm.type << " at (" << std::setprecision(2) << lm.x << ", " << lm.y << "), "
+                  << lm.sightings << " sightings, segment " << lm.room << "\n";
+      }
+    }
     int w_visited = 0, w_correct = 0;
     for (const auto& room : world.rooms)
     {

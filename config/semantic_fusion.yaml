@@ -5,13 +5,18 @@
 # Combination rule of each class frame: dempster (Siemiatkowska et al. Eq. 5-9, Eq. 9 read as the conflict K) or
 # yager (the conflict goes to the whole frame; not associative). Default: dempster
 rule: dempster
-# Room decision: belief (argmax Bel = m_h, ties by BetP then by training places), pignistic (argmax BetP per class
-# frame) or full_frame (argmax BetP of the Dempster combination of all class frames refined to the full frame).
-# Default: belief
-decision: belief
+# Room decision: belief (argmax Bel = m_h, ties by BetP then by training places; the paper's), pignistic (argmax
+# BetP per class frame, ties by training places) or full_frame (argmax BetP of the Dempster combination of all
+# class frames refined to the full frame). pignistic labels 74.7 % of the visited rooms right against 63.2 % for
+# belief, with the place classifier and min_object_mass 0.1 (README). Default: belief (the code); set here: pignistic
+decision: pignistic
 # Below this Bel (decision belief) a room stays "unknown". Unit: none, [0, 1]. Default: 0.0
 min_belief: 0.0
 
+# Object types whose largest m_h or m_nh over the classes is below this give no evidence (a person, seen in every
+# kind of room, has masses of at most 0.07 that only add noise). 0 keeps every type, as the paper.
+# Unit: none, [0, 1]. Default: 0.0 (the code and the paper); set here: 0.1
+min_object_mass: 0.1
 # Object detections with a lower detector score are ignored. Unit: none, [0, 1]. Default: 0.5
 min_score: 0.5
 # Same-type detections closer than this (map frame) are one object instance, fused once. Unit: m. Default: 0.6

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -78,6 +79,10 @@ bool FusionConfig::validate(std::string* error) const
   {
     return bad("min_belief must be in [0, 1]");
   }
+  if (!(min_object_mass >= 0.0 && min_object_mass <= 1.0))
+  {
+    return bad("min_object_mass must be in [0, 1]");
+  }
   if (!(min_score >= 0.0 && min_score <= 1.0))
   {
     return bad("min_score must be in [0, 1]");
@@ -146,9 +151,16 @@ SemanticMap::SemanticMap(const MassTable& masses, const FusionConfig& config) : 
   {
     throw std::invalid_argument("SemanticMap: the mass table needs 1..31 classes");
   }
-  for (auto& o : masses_.objects)
+  for (auto it = masses_.objects.begin(); it != masses_.objects.end();)
   {
-    o.second.per_class.resize(masses_.classes.size(), BinaryMass::vacuous());
+    it->second.per_class.resize(masses_.classes.size(), BinaryMass::vacuous());
+    double largest = 0.0;
+    for (const BinaryMass& b : it->second.per_class)
+    {
+      largest = std::max(largest, std::max(b.h, b.nh));
+    }
+    // Near-uninformative types (e.g. a person, seen everywhere) are dropped when asked (not in the paper).
+    it = largest < config_.min_object_mass ? masses_.objects.erase(it) : std::next(it);
   }
   for (const auto& c : masses_.classes)
   {

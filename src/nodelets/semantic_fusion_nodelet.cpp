@@ -176,6 +176,7 @@ bool SemanticFusionNodelet::readParameters(ros::NodeHandle& pnh)
     return false;
   }
   pnh.param("min_belief", fc.min_belief, fc.min_belief);
+  pnh.param("min_object_mass", fc.min_object_mass, fc.min_object_mass);
   pnh.param("min_score", fc.min_score, fc.min_score);
   pnh.param("association_radius", fc.association_radius, fc.association_radius);
   pnh.param("min_sightings", fc.min_sightings, fc.min_sightings);

@@ -175,6 +175,7 @@ int main(int argc, char** argv)
   args.option("rule", "R", "dempster | yager", "dempster");
   args.option("decision", "D", "belief | pignistic | full_frame", "belief");
   args.option("min-sightings", "N", "sightings before an object instance is fused", "2");
+  args.option("min-object-mass", "M", "object types whose largest mass is below M give no evidence (0: paper)", "0");
   args.option("model", "F", "place model: also fuse the classifier's output on the simulated scans");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
   args.flag("verbose", "print every visited room's decision and masses");
@@ -224,6 +225,11 @@ int main(int argc, char** argv)
     return bad("--duration must be > 0");
   }
   fc.min_sightings = static_cast<int>(min_sightings);
+  if (!args.getDouble("min-object-mass", &fc.min_object_mass) || !(fc.min_object_mass >= 0.0) ||
+      fc.min_object_mass > 1.0)
+  {
+    return bad("--min-object-mass must be in [0, 1]");
+  }
   fc.use_corridor_rules = !args.has("no-corridor-rules");
   const std::string seg_name = args.get("segmentation");
   sp::SegmentationMethod method = sp::SegmentationMethod::kDoors;
@@ -450,6 +456,7 @@ int main(int argc, char** argv)
                    {"rule", args.get("rule")},
                    {"decision", args.get("decision")},
                    {"min_sightings", min_sightings},
+                   {"min_object_mass", fc.min_object_mass},
                    {"place_model", use_model ? args.get("model") : ""},
                    {"corridor_rules", fc.use_corridor_rules},
                    {"duration", duration}};

@@ -322,6 +322,28 @@ TEST(SemanticMap, SurvivesASaveAndLoad)
   rmdir(dir);
 }
 
+TEST(SemanticMap, DropsUninformativeObjectTypesWhenAsked)
+{
+  auto t = table();
+  t.objects["person"].per_class = {{0.0, 0.05, 0.95}, {0.07, 0.0, 0.93}, {0.0, 0.02, 0.98}};
+  auto c = config();
+  c.min_sightings = 1;
+  c.min_object_mass = 0.1;
+  SemanticMap m(t, c);
+  std::string error;
+  ASSERT_TRUE(m.setRooms(labels(), {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+  m.addObject(seen("person", 2.0, 4.0, 1.0, 3.0));
+  EXPECT_EQ(m.counters().unknown_type, 1u);
+  EXPECT_EQ(m.room(1)->label, -1);
+  m.addObject(seen("monitor", 2.0, 4.0, 1.0, 3.0));  // 0.6 >= 0.1: kept
+  EXPECT_EQ(m.room(1)->label, 0);
+  c.min_object_mass = 0.0;  // the paper: every type counts
+  SemanticMap paper(t, c);
+  ASSERT_TRUE(paper.setRooms(labels(), {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+  paper.addObject(seen("person", 2.0, 4.0, 1.0, 3.0));
+  EXPECT_EQ(paper.room(1)->label, 1);  // kitchen, by the person's 0.07
+}
+
 TEST(SemanticMap, RejectsABadConfig)
 {
   auto c = config();

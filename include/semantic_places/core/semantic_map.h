@@ -54,6 +54,7 @@ struct FusionConfig
   CombinationRule rule = CombinationRule::DEMPSTER;  ///< Eq. 5-9 (paper) or Yager
   FusionDecision decision = FusionDecision::BELIEF;
   double min_belief = 0.0;          ///< below it (BELIEF) a room is "unknown"
+  double min_object_mass = 0.0;     ///< object types whose largest m_h / m_nh is below this give no evidence (0: paper)
   double min_score = 0.5;           ///< detections with a lower detector score are ignored
   double association_radius = 0.6;  ///< m, same-type detections closer than this are one object instance
   int min_sightings = 2;            ///< sightings before an instance is fused (false alarms rarely repeat)

@@ -156,6 +156,25 @@ endforeach()
 # =====================================================================================================================
 # Kinect door detection (issue 6): ROS-free PCL detector library, nodelet library, tools, tests.
 # [doors begin]
+# ROS-free detector library (OpenCV, Eigen; it reads clouds through a zero-copy CloudView, so it needs no PCL).
+add_library(${PROJECT_NAME}_doors SHARED
+  src/core/door_detector.cpp
+  src/core/door_scene.cpp
+)
+target_include_directories(${PROJECT_NAME}_doors PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_doors PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+set_target_properties(${PROJECT_NAME}_doors PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+install(TARGETS ${PROJECT_NAME}_doors
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  # The real RGB-D frame of mrpt-common is read with MRPT in the test only.
+  find_package(mrpt-obs REQUIRED)
+  catkin_add_gtest(test_door_detector test/unit/test_door_detector.cpp)
+  target_link_libraries(test_door_detector ${PROJECT_NAME}_doors mrpt::obs GTest::gtest_main)
+endif()
 # [doors end]
 
 # =====================================================================================================================

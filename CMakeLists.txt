@@ -162,7 +162,7 @@ add_library(${PROJECT_NAME}_doors SHARED
   src/core/door_scene.cpp
 )
 target_include_directories(${PROJECT_NAME}_doors PUBLIC include)
-target_link_libraries(${PROJECT_NAME}_doors PUBLIC ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(${PROJECT_NAME}_doors PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE yaml-cpp)
 set_target_properties(${PROJECT_NAME}_doors PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 install(TARGETS ${PROJECT_NAME}_doors
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -4,6 +4,8 @@
  */
 #include "semantic_places/core/door_detector.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -294,6 +296,167 @@ bool DoorDetectorConfig::validate(std::string* error) const
     return fail("min_confidence: must lie in [0, 1]");
   if (row_step < 1)
     return fail("row_step: must be >= 1");
+  if (!(centre_depth >= 0.0 && centre_depth < 0.5))
+    return fail("centre_depth: must lie in [0, 0.5)");
+  return true;
+}
+
+namespace
+{
+/// A field of DoorDetectorConfig by name.
+struct Field
+{
+  const char* name;
+  double DoorDetectorConfig::*real;
+  int DoorDetectorConfig::*integer;
+  bool DoorDetectorConfig::*flag;
+};
+
+const std::vector<Field>& fields()
+{
+  using C = DoorDetectorConfig;
+  static const std::vector<Field> f = {
+      {"min_width", &C::min_width, nullptr, nullptr},
+      {"max_width", &C::max_width, nullptr, nullptr},
+      {"width_tolerance", &C::width_tolerance, nullptr, nullptr},
+      {"min_height", &C::min_height, nullptr, nullptr},
+      {"max_height", &C::max_height, nullptr, nullptr},
+      {"camera_height", &C::camera_height, nullptr, nullptr},
+      {"camera_pitch", &C::camera_pitch, nullptr, nullptr},
+      {"band_low", &C::band_low, nullptr, nullptr},
+      {"band_high", &C::band_high, nullptr, nullptr},
+      {"min_range", &C::min_range, nullptr, nullptr},
+      {"max_range", &C::max_range, nullptr, nullptr},
+      {"noise_coefficient", &C::noise_coefficient, nullptr, nullptr},
+      {"quantisation_coefficient", &C::quantisation_coefficient, nullptr, nullptr},
+      {"line_tolerance", &C::line_tolerance, nullptr, nullptr},
+      {"min_column_points", nullptr, &C::min_column_points, nullptr},
+      {"min_wall_length", &C::min_wall_length, nullptr, nullptr},
+      {"collinear_angle", &C::collinear_angle, nullptr, nullptr},
+      {"collinear_offset", &C::collinear_offset, nullptr, nullptr},
+      {"closed_max_recess", &C::closed_max_recess, nullptr, nullptr},
+      {"closed_min_fraction", &C::closed_min_fraction, nullptr, nullptr},
+      {"closed_max_angle", &C::closed_max_angle, nullptr, nullptr},
+      {"through_depth", &C::through_depth, nullptr, nullptr},
+      {"open_min_fraction", &C::open_min_fraction, nullptr, nullptr},
+      {"half_open_min_angle", &C::half_open_min_angle, nullptr, nullptr},
+      {"half_open_max_angle", &C::half_open_max_angle, nullptr, nullptr},
+      {"half_open_min_fraction", &C::half_open_min_fraction, nullptr, nullptr},
+      {"max_front_fraction", &C::max_front_fraction, nullptr, nullptr},
+      {"vertical_check", nullptr, nullptr, &C::vertical_check},
+      {"centre_depth", &C::centre_depth, nullptr, nullptr},
+      {"min_confidence", &C::min_confidence, nullptr, nullptr},
+      {"row_step", nullptr, &C::row_step, nullptr},
+  };
+  return f;
+}
+}  // namespace
+
+const std::vector<std::string>& doorDetectorConfigKeys()
+{
+  static const std::vector<std::string> keys = []()
+  {
+    std::vector<std::string> k;
+    for (const Field& f : fields())
+    {
+      k.push_back(f.name);
+    }
+    return k;
+  }();
+  return keys;
+}
+
+bool setDoorDetectorConfigValue(const std::string& key, double value, DoorDetectorConfig* config)
+{
+  for (const Field& f : fields())
+  {
+    if (key != f.name)
+    {
+      continue;
+    }
+    if (f.real != nullptr)
+    {
+      config->*f.real = value;
+      return true;
+    }
+    if (!(std::fabs(value) < 1e9) || value != std::floor(value))
+    {
+      return false;
+    }
+    if (f.integer != nullptr)
+    {
+      config->*f.integer = static_cast<int>(value);
+    }
+    else
+    {
+      config->*f.flag = value != 0.0;
+    }
+    return true;
+  }
+  return false;
+}
+
+bool loadDoorDetectorConfig(const std::string& path, const std::vector<std::string>& ignore_keys,
+                            DoorDetectorConfig* config, std::string* error)
+{
+  std::string local;
+  std::string* err = error != nullptr ? error : &local;
+  DoorDetectorConfig c = *config;
+  try
+  {
+    const YAML::Node root = YAML::LoadFile(path);
+    if (!root.IsMap())
+    {
+      *err = path + ": expected a map of parameters";
+      return false;
+    }
+    for (const auto& kv : root)
+    {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find(ignore_keys.begin(), ignore_keys.end(), key) != ignore_keys.end())
+      {
+        continue;
+      }
+      const std::vector<std::string>& keys = doorDetectorConfigKeys();
+      if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      {
+        *err = path + ": unknown key '" + key + "'";
+        return false;
+      }
+      double value = 0.0;
+      if (!kv.second.IsScalar())
+      {
+        *err = path + ": '" + key + "' must be a number";
+        return false;
+      }
+      if (kv.second.IsScalar() && (kv.second.Scalar() == "true" || kv.second.Scalar() == "false"))
+      {
+        value = kv.second.Scalar() == "true" ? 1.0 : 0.0;
+      }
+      else if (!YAML::convert<double>::decode(kv.second, value))
+      {
+        *err = path + ": '" + key + "' must be a number";
+        return false;
+      }
+      if (!setDoorDetectorConfigValue(key, value, &c))
+      {
+        *err = path + ": '" + key + "' must be an integer";
+        return false;
+      }
+    }
+  }
+  catch (const YAML::Exception& e)
+  {
+    *err = path + ": " + e.what();
+    return false;
+  }
+  std::string problem;
+  if (!c.validate(&problem))
+  {
+    *err = path + ": " + problem;
+    return false;
+  }
+  *config = c;
   return true;
 }
 
@@ -1069,8 +1232,10 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       auto optical = [&](const P2& q, double up)
       { return Eigen::Vector3d(q.x, -sp * q.f - cp * up, cp * q.f - sp * up); };
       const double floor_u = -c.camera_height;
-      door.left_edge = optical(ea, floor_u);
-      door.right_edge = optical(eb, floor_u);
+      // Reported centre_depth behind the wall face (the middle of the opening).
+      const P2 back{-c.centre_depth * ln.x, -c.centre_depth * ln.f};
+      door.left_edge = optical(P2{ea.x + back.x, ea.f + back.f}, floor_u);
+      door.right_edge = optical(P2{eb.x + back.x, eb.f + back.f}, floor_u);
       door.centre = 0.5 * (door.left_edge + door.right_edge);
       door.normal = Eigen::Vector3d(ln.x, -sp * ln.f, cp * ln.f);
       door.normal.normalize();

@@ -109,9 +109,9 @@ DoorSceneFrame renderDoorScene(const DoorScene& s)
   const double half_len = 0.5 * s.wall_length;
   const double t_wall = s.wall_thickness;
   const double back = t_wall + s.room_depth;
-  out.centre = optical(Eigen::Vector3d(0.0, 0.0, 0.0));
-  const Eigen::Vector3d ja = optical(Eigen::Vector3d(-hw, 0.0, 0.0));
-  const Eigen::Vector3d jb = optical(Eigen::Vector3d(hw, 0.0, 0.0));
+  out.centre = optical(Eigen::Vector3d(0.0, 0.5 * t_wall, 0.0));
+  const Eigen::Vector3d ja = optical(Eigen::Vector3d(-hw, 0.5 * t_wall, 0.0));
+  const Eigen::Vector3d jb = optical(Eigen::Vector3d(hw, 0.5 * t_wall, 0.0));
   out.left_edge = ja.x() <= jb.x() ? ja : jb;
   out.right_edge = ja.x() <= jb.x() ? jb : ja;
   // Leaf rectangle for open / half-open doors.

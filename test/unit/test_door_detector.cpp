@@ -91,11 +91,16 @@ TEST(DoorDetector, FindsAFrontalClosedDoorWhereItIs)
   EXPECT_EQ(d.state, DetectedDoorState::CLOSED);
   EXPECT_NEAR(d.centre.x(), 0.0, 0.02);
   EXPECT_NEAR(d.centre.y(), 1.0, 1e-6);
-  EXPECT_NEAR(d.centre.z(), 2.5, 0.01);
-  EXPECT_NEAR(d.width, 0.9, 0.02);  // edges within a column (9 mm at 2.5 m) of the jambs
+  EXPECT_NEAR(d.centre.z(), 2.575, 0.01);  // centre_depth 0.075 behind the wall face: the middle of the opening
+  EXPECT_NEAR(d.width, 0.9, 0.02);         // edges within a column (9 mm at 2.5 m) of the jambs
   EXPECT_NEAR(d.left_edge.x(), -0.45, 0.02);
   EXPECT_NEAR(d.right_edge.x(), 0.45, 0.02);
   EXPECT_NEAR(d.normal.z(), -1.0, 1e-3);
+  DoorDetectorConfig on_face;
+  on_face.centre_depth = 0.0;
+  const std::vector<DetectedDoor> face = DoorDetector(on_face).detect(renderDoorScene(s).cloud.view());
+  ASSERT_EQ(face.size(), 1u);
+  EXPECT_NEAR(face[0].centre.z(), 2.5, 0.01);
   // At 2.5 m the image reaches 1 + 2.5 * 119.5 / 285 = 2.05 m: the lintel is just out of view.
   EXPECT_GE(d.height, 1.9);
   EXPECT_LE(d.height, 2.1);
@@ -328,6 +333,31 @@ TEST(DoorDetector, RefusesBadConfigurationsNamingTheField)
   EXPECT_FALSE(r.validate(&error));
   EXPECT_NE(error.find("row_step"), std::string::npos) << error;
   EXPECT_TRUE(DoorDetectorConfig().validate(&error));
+}
+
+TEST(DoorDetector, ReadsItsConfigurationFromYaml)
+{
+  const std::string path = ::testing::TempDir() + "door_detector_test.yaml";
+  {
+    std::ofstream out(path);
+    out << "min_width: 0.6\nrow_step: 2\nvertical_check: false\nmap_frame: map\n";
+  }
+  DoorDetectorConfig c;
+  std::string error;
+  ASSERT_TRUE(semantic_places::loadDoorDetectorConfig(path, {"map_frame"}, &c, &error)) << error;
+  EXPECT_DOUBLE_EQ(c.min_width, 0.6);
+  EXPECT_EQ(c.row_step, 2);
+  EXPECT_FALSE(c.vertical_check);
+  DoorDetectorConfig d;
+  EXPECT_FALSE(semantic_places::loadDoorDetectorConfig(path, {}, &d, &error));  // map_frame is not a detector key
+  EXPECT_NE(error.find("map_frame"), std::string::npos) << error;
+  EXPECT_DOUBLE_EQ(d.min_width, 0.7);  // unchanged
+  {
+    std::ofstream out(path);
+    out << "row_step: 1.5\n";
+  }
+  EXPECT_FALSE(semantic_places::loadDoorDetectorConfig(path, {}, &d, &error));
+  EXPECT_EQ(semantic_places::doorDetectorConfigKeys().size(), 31u);
 }
 
 TEST(DoorDetector, RowStepTwoGivesTheSameDoorsOnVgaFrames)

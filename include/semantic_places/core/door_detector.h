@@ -31,8 +31,9 @@
  *     lintel: when seen, its height must lie in min_height..max_height.
  *
  * Output in the sensor's optical frame (REP 103: x right, y down, z forward): per door the centre and both edges at
- * floor height, the horizontal wall normal pointing to the sensor, width, height, state and a confidence in [0, 1].
- * Overlapping candidates keep the most confident. Deterministic, no global state, no ROS.
+ * floor height, centre_depth behind the wall face, the horizontal wall normal pointing to the sensor, width, height,
+ * state and a confidence in [0, 1]. Overlapping candidates keep the most confident. Deterministic, no global state, no
+ * ROS.
  */
 #ifndef SEMANTIC_PLACES_CORE_DOOR_DETECTOR_H
 #define SEMANTIC_PLACES_CORE_DOOR_DETECTOR_H
@@ -148,12 +149,35 @@ struct DoorDetectorConfig
   double half_open_min_fraction = 0.3;  ///< length of leaf seen from the hinge, in door widths
   double max_front_fraction = 0.15;     ///< share of the opening allowed in front of the wall (not a leaf)
   bool vertical_check = true;           ///< require the walls and the state in both halves of the band
-  double min_confidence = 0.5;          ///< doors below are dropped
-  int row_step = 1;                     ///< use every row_step-th row (2 halves the work on 640 x 480)
+  /// The centre and the edges are reported this far behind the wall face: half the wall thickness puts them in the
+  /// middle of the opening (doors.yaml's centre; 0.075 for the generated worlds' 15 cm walls), 0 on the face.
+  double centre_depth = 0.075;
+  double min_confidence = 0.5;  ///< doors below are dropped
+  int row_step = 1;             ///< use every row_step-th row (2 halves the work on 640 x 480)
 
   /// Checks ranges and consistency; false with "<field>: <problem>" in *error.
   bool validate(std::string* error) const;
 };
+
+/**
+ * The names of DoorDetectorConfig's fields (the keys of config/door_detector.yaml and of the nodelet's private
+ * parameters), in declaration order.
+ */
+const std::vector<std::string>& doorDetectorConfigKeys();
+
+/**
+ * Sets one field by its name (doorDetectorConfigKeys()); integers and booleans are given as doubles (0 / 1).
+ * @return false for an unknown key or a non-integer value of an integer field.
+ */
+bool setDoorDetectorConfigValue(const std::string& key, double value, DoorDetectorConfig* config);
+
+/**
+ * Reads a flat YAML map of DoorDetectorConfig fields (other keys listed in ignore_keys are skipped, any other
+ * unknown key is an error) over *config, then validates it.
+ * @return false with "<path>: <problem>" in *error; *config is then unchanged.
+ */
+bool loadDoorDetectorConfig(const std::string& path, const std::vector<std::string>& ignore_keys,
+                            DoorDetectorConfig* config, std::string* error);
 
 /// One detected door, in the sensor's optical frame (x right, y down, z forward; m).
 struct DetectedDoor

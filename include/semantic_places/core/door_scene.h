@@ -72,7 +72,9 @@ struct DoorScene
 struct DoorSceneFrame
 {
   OrganizedCloud cloud;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< opening centre at floor height (optical frame)
+  /// Middle of the opening (x = 0, y = wall_thickness / 2, like doors.yaml) at floor height, optical frame; the
+  /// edges likewise at x = -+width / 2.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d left_edge = Eigen::Vector3d::Zero();
   Eigen::Vector3d right_edge = Eigen::Vector3d::Zero();
 };

@@ -159,15 +159,41 @@ endforeach()
 # ROS-free detector library (OpenCV, Eigen; it reads clouds through a zero-copy CloudView, so it needs no PCL).
 add_library(${PROJECT_NAME}_doors SHARED
   src/core/door_detector.cpp
+  src/core/door_evaluation.cpp
   src/core/door_scene.cpp
 )
 target_include_directories(${PROJECT_NAME}_doors PUBLIC include)
 target_link_libraries(${PROJECT_NAME}_doors PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE yaml-cpp)
 set_target_properties(${PROJECT_NAME}_doors PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
-install(TARGETS ${PROJECT_NAME}_doors
+# Tools: detect_doors (bag or PCD; PCL only for reading PCD files) and evaluate_doors (generated world + its run).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+set(SEMANTIC_PLACES_DOOR_TOOLS detect_doors evaluate_doors)
+foreach(tool ${SEMANTIC_PLACES_DOOR_TOOLS})
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_include_directories(${tool} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_doors ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+    nlohmann_json::nlohmann_json)
+  add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
+endforeach()
+target_include_directories(detect_doors SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(detect_doors ${PCL_LIBRARIES})
+# The DoorDetector nodelet in its own library (no MRPT: it loads into a camera driver's manager) and its node.
+add_library(${PROJECT_NAME}_door_nodelets src/nodelets/door_detector_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_door_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_doors ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_door_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_door_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(door_detector_node src/nodes/door_detector_node.cpp)
+target_include_directories(door_detector_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(door_detector_node ${catkin_LIBRARIES})
+add_dependencies(door_detector_node ${PROJECT_NAME}_door_nodelets)
+install(TARGETS ${PROJECT_NAME}_doors ${PROJECT_NAME}_door_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS ${SEMANTIC_PLACES_DOOR_TOOLS} door_detector_node
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)
   # The real RGB-D frame of mrpt-common is read with MRPT in the test only.

@@ -17,6 +17,18 @@
   </library>
   <!-- [localization plugins] -->
   <!-- [doors plugins] -->
+  <library path="lib/libsemantic_places_door_nodelets">
+    <class name="semantic_places/DoorDetector" type="semantic_places::DoorDetectorNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>
+        Doors (pairs of vertical edges of door width; closed, open or half-open) in each organized
+        sensor_msgs/PointCloud2 on `points` (or depth image on `depth/image_raw` with `depth/camera_info`),
+        published as semantic_places/DoorDetections on `doors` (in ~map_frame via tf when available) and as
+        visualization_msgs/MarkerArray on `door_markers`; subscribes only while an output has subscribers. No MRPT:
+        loadable into a camera driver's nodelet manager.
+      </description>
+    </class>
+  </library>
   <!-- [vision plugins] -->
   <!-- [fusion plugins] -->
 </class_libraries>

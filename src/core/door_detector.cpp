@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -344,6 +346,7 @@ const std::vector<Field>& fields()
       {"half_open_min_fraction", &C::half_open_min_fraction, nullptr, nullptr},
       {"max_front_fraction", &C::max_front_fraction, nullptr, nullptr},
       {"vertical_check", nullptr, nullptr, &C::vertical_check},
+      {"closed_requires_lintel", nullptr, nullptr, &C::closed_requires_lintel},
       {"centre_depth", &C::centre_depth, nullptr, nullptr},
       {"min_confidence", &C::min_confidence, nullptr, nullptr},
       {"row_step", nullptr, &C::row_step, nullptr},
@@ -490,6 +493,7 @@ struct OpeningEvidence
   int leaf_count = 0;          ///< inlier columns
   LineFit leaf_fit;            ///< the inliers
   double leaf_rho_max = 0.0;   ///< distance of the farthest inlier from the hinge
+  double mode_angle = 0.0;     ///< the histogram mode (hinge-relative angle) that selected the inliers
 };
 
 class Detection
@@ -793,12 +797,36 @@ public:
       {
         best = count;
         e.hinge = hinge;
+        e.mode_angle = mode;
         e.leaf_angle = count > 0 ? sum_a / count : mode;
         e.leaf_count = count;
         e.leaf_fit = leaf_fit;
         e.leaf_rho_max = rho_max;
         e.leaf_weight = in;
         e.leaf_extent = count > 0 ? (rho_max - std::min(rho_min, 0.15)) / w : 0.0;
+      }
+    }
+    // The leaf's angle to the wall from the line through its points (the hinge-relative angles are biased when
+    // the hinge lies behind the wall face): refit with the points within 3 cm of the first line.
+    if (e.leaf_count >= 3)
+    {
+      P2 fc, fd;
+      e.leaf_fit.line(&fc, &fd);
+      LineFit refit;
+      double off_sum = 0.0;
+      for (const Col& col : cols)
+      {
+        if (col.valid && std::fabs(-(col.q.x - fc.x) * fd.f + (col.q.f - fc.f) * fd.x) <= 0.03)
+        {
+          refit.add(col.q);
+          off_sum += col.off;
+        }
+      }
+      if (refit.n >= 3.0)
+      {
+        refit.line(&fc, &fd);
+        const double mag = std::acos(std::min(1.0, std::fabs(dot(fd, d))));
+        e.leaf_angle = off_sum >= 0.0 ? mag : -mag;
       }
     }
     const double abs_angle = std::fabs(e.leaf_angle);
@@ -999,6 +1027,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       const OpeningEvidence e = det.evidence(fr.full, si.col1, sj.col0, lc, ld, ln, a, w, -1, 0.0);
       if (!(e.total > 0.5 * w))
       {
+        if (std::getenv("DOOR_DEBUG"))
+          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1023,8 +1053,16 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
         state = DetectedDoorState::OPEN;
         support = std::min(1.0, (e.through + e.wide_leaf + e.recess) / t);
       }
+      if (std::getenv("DOOR_DEBUG"))
+        std::fprintf(stderr,
+                     "cand %d-%d w=%.3f tot=%.3f front=%.3f copl=%.3f rec=%.3f (off %.3f ang %.3f) thr=%.3f leaf=%.3f "
+                     "ext=%.2f n=%d wide=%.3f ang=%.2f hinge=%d state=%d\n",
+                     si.col1, sj.col0, w, e.total, e.front, e.coplanar, e.recess, e.recess_offset, e.recess_angle,
+                     e.through, e.leaf, e.leaf_extent, e.leaf_count, e.wide_leaf, e.leaf_angle, e.hinge, (int)state);
       if (state == DetectedDoorState::UNKNOWN)
       {
+        if (std::getenv("DOOR_DEBUG"))
+          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1065,6 +1103,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
         }
         if (ew > c.max_width + c.width_tolerance)
         {
+          if (std::getenv("DOOR_DEBUG"))
+            std::fprintf(stderr, "  rej line %d\n", __LINE__);
           ++st.rejected;
           continue;
         }
@@ -1103,7 +1143,7 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
             break;
           }
           const OpeningEvidence h = det.evidence(*p, si.col1, sj.col0, lc, ld, ln, a, w,
-                                                 state == DetectedDoorState::HALF_OPEN ? e.hinge : -1, e.leaf_angle);
+                                                 state == DetectedDoorState::HALF_OPEN ? e.hinge : -1, e.mode_angle);
           if (!(h.total > 0.0))
           {
             continue;
@@ -1131,6 +1171,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       }
       if (!vertical_ok)
       {
+        if (std::getenv("DOOR_DEBUG"))
+          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1142,7 +1184,9 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       double top_seen = c.band_high;
       bool too_tall = false;
       int lintel_rows = 0;
-      std::vector<float> offs;
+      std::vector<float> offs, wall_offs;
+      int not_wall_rows = 0;
+      bool no_walls = false;
       for (int v = H - 1; v >= 0; --v)  // bottom to top of the image
       {
         // Height of row v where the middle column's ray crosses the wall line.
@@ -1185,6 +1229,40 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
           continue;
         }
         top_seen = std::max(top_seen, hv);
+        // Walls go up to the lintel: beside the edges the wall line holds above the band too (not so for two
+        // cabinets with a gap between them).
+        if (hv > c.band_high && hv < c.max_height)
+        {
+          bool walls = true;
+          for (int side = 0; side < 2; ++side)
+          {
+            const int ua = side == 0 ? std::max(si.col0, si.col1 - 6) : sj.col0 + 1;
+            const int ub = side == 0 ? si.col1 - 1 : std::min(sj.col1, sj.col0 + 6);
+            wall_offs.clear();
+            for (int u = ua; u <= ub; ++u)
+            {
+              const std::uint8_t* pt = row + static_cast<std::size_t>(u) * cloud.point_step;
+              const float z = readFloat(pt + cloud.z_offset, swap);
+              const float y = readFloat(pt + cloud.y_offset, swap);
+              const float x = readFloat(pt + cloud.x_offset, swap);
+              if (z >= c.min_range && z <= c.max_range && std::isfinite(x) && std::isfinite(y))
+              {
+                wall_offs.push_back(static_cast<float>(-dot(sub(P2{x, z * cp - y * sp}, lc), ln)));
+              }
+            }
+            if (wall_offs.size() >= 2 &&
+                std::fabs(median(wall_offs.data(), static_cast<int>(wall_offs.size()))) > c.collinear_offset)
+            {
+              walls = false;
+            }
+          }
+          not_wall_rows = walls ? 0 : not_wall_rows + 1;
+          if (not_wall_rows >= 4)
+          {
+            no_walls = true;
+            break;
+          }
+        }
         bool lintel_like = false;
         if (nan_count * 2 < total)
         {
@@ -1211,8 +1289,11 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
           break;
         }
       }
-      if (too_tall || (std::isfinite(lintel) && lintel < c.min_height))
+      if (too_tall || no_walls || (std::isfinite(lintel) && lintel < c.min_height) ||
+          (state == DetectedDoorState::CLOSED && c.closed_requires_lintel && !std::isfinite(lintel)))
       {
+        if (std::getenv("DOOR_DEBUG"))
+          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1224,6 +1305,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       }
       if (conf < c.min_confidence)
       {
+        if (std::getenv("DOOR_DEBUG"))
+          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1280,6 +1363,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
     }
     else
     {
+      if (std::getenv("DOOR_DEBUG"))
+        std::fprintf(stderr, "  rej line %d\n", __LINE__);
       ++st.rejected;
     }
   }

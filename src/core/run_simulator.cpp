@@ -1301,11 +1301,43 @@ bool ExtrudedWorld::setup(const World& world, const ExtrusionConfig& config, std
         }
       }
     }
-    if (d.state == DoorState::CLOSED)
+    if (d.state == DoorState::CLOSED && !config.closed_leaf_centred)
     {
       continue;  // the closed leaf is its occupied cells (full height, with the lintel above it)
     }
     PathPoint hinge, tip;
+    if (d.state == DoorState::CLOSED)
+    {
+      // The leaf cells carry only the lintel; the leaf is the analytic plane across the opening's centre line.
+      for (int j = j0; j <= j1; ++j)
+      {
+        for (int c = c0; c <= c1; ++c)
+        {
+          double x = 0.0, y = 0.0;
+          centre(c, j, &x, &y);
+          const double along = -ny * (x - d.x) + nx * (y - d.y);
+          const double normal = nx * (x - d.x) + ny * (y - d.y);
+          const std::size_t k = index(c, j);
+          if (std::fabs(along) < 0.5 * d.width && std::fabs(normal) < 0.5 * world.wall_thickness + 0.5 * resolution_ &&
+              inside[k] == 0 && furnished[k] == 0 && blocked(c, j))
+          {
+            Spans& s = spans_[k];
+            s.n = 1;
+            s.lo[0] = door_h;
+            s.hi[0] = wall_h;
+          }
+        }
+      }
+      Leaf leaf;
+      leaf.x0 = d.x + ny * 0.5 * d.width;
+      leaf.y0 = d.y - nx * 0.5 * d.width;
+      leaf.x1 = d.x - ny * 0.5 * d.width;
+      leaf.y1 = d.y + nx * 0.5 * d.width;
+      leaf.nx = nx;
+      leaf.ny = ny;
+      leaves_.push_back(leaf);
+      continue;
+    }
     doorLeafSegment(world, d, &hinge, &tip);
     Leaf leaf;
     leaf.x0 = hinge.x;

@@ -376,6 +376,9 @@ int main(int argc, char** argv)
   args.option("seed", "N", "random seed (default 1)");
   args.flag("camera", "simulate object detections (/camera/objects)");
   args.flag("kinect", "simulate organized depth clouds (/camera/depth/points)");
+  args.flag("closed-leaf-centred",
+            "render closed door leaves on the wall's centre line, set back from both wall faces (default: their "
+            "occupied cells, flush with one face)");
   args.option("scan-rate", "HZ", "laser rate (default 10)");
   args.option("odom-rate", "HZ", "odometry and tf rate (default 20)");
   args.option("fov", "DEG", "laser field of view, degrees (default 360)");
@@ -484,6 +487,10 @@ int main(int argc, char** argv)
   if (args.has("kinect"))
   {
     config.depth = true;
+  }
+  if (args.has("closed-leaf-centred"))
+  {
+    config.extrusion.closed_leaf_centred = true;
   }
   if (!config.validate(&error))
   {

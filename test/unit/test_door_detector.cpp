@@ -73,6 +73,15 @@ void expectDoor(const DoorScene& s, const DoorDetector& detector)
   EXPECT_LT(d.left_edge.x(), d.right_edge.x());
 }
 
+/// The detector with closed doors reported without their lintel in view (the camera at 1 m sees up to 2.05 m only
+/// from 2.5 m on), so that closed doors can be checked at every range.
+DoorDetectorConfig closedWithoutLintel()
+{
+  DoorDetectorConfig c;
+  c.closed_requires_lintel = false;
+  return c;
+}
+
 std::size_t countDoors(const DoorScene& s, const DoorDetector& detector)
 {
   return detector.detect(renderDoorScene(s).cloud.view()).size();
@@ -84,7 +93,7 @@ TEST(DoorDetector, FindsAFrontalClosedDoorWhereItIs)
 {
   // Camera 2.5 m in front of the door centre, 1 m high: centre at floor height = (0, 1, 2.5) in the optical frame.
   const DoorScene s = sceneAt(DetectedDoorState::CLOSED, 2.5, 0.0);
-  DoorDetector detector;
+  DoorDetector detector(closedWithoutLintel());
   const std::vector<DetectedDoor> doors = detector.detect(renderDoorScene(s).cloud.view());
   ASSERT_EQ(doors.size(), 1u);
   const DetectedDoor& d = doors[0];
@@ -96,7 +105,7 @@ TEST(DoorDetector, FindsAFrontalClosedDoorWhereItIs)
   EXPECT_NEAR(d.left_edge.x(), -0.45, 0.02);
   EXPECT_NEAR(d.right_edge.x(), 0.45, 0.02);
   EXPECT_NEAR(d.normal.z(), -1.0, 1e-3);
-  DoorDetectorConfig on_face;
+  DoorDetectorConfig on_face = closedWithoutLintel();
   on_face.centre_depth = 0.0;
   const std::vector<DetectedDoor> face = DoorDetector(on_face).detect(renderDoorScene(s).cloud.view());
   ASSERT_EQ(face.size(), 1u);
@@ -115,9 +124,31 @@ TEST(DoorDetector, SeesTheLintelFromFarEnough)
   EXPECT_NEAR(doors[0].height, 2.05, 0.05);
 }
 
-TEST(DoorDetector, ClassifiesEachStateAtSeveralRangesAndAnglesWithKinectNoise)
+TEST(DoorDetector, ReportsAClosedDoorOnlyWithItsLintelInViewByDefault)
 {
   DoorDetector detector;
+  EXPECT_EQ(countDoors(sceneAt(DetectedDoorState::CLOSED, 2.0, 0.0), detector), 0u);  // sees up to 1.84 m
+  const std::vector<DetectedDoor> far =
+      detector.detect(renderDoorScene(sceneAt(DetectedDoorState::CLOSED, 3.5, 0.3)).cloud.view());
+  ASSERT_EQ(far.size(), 1u);
+  EXPECT_EQ(far[0].state, DetectedDoorState::CLOSED);
+  EXPECT_TRUE(far[0].lintel_seen);
+  // Why: the wall between two full-height bumps 8 cm deep is a closed door without its lintel.
+  DoorScene bumps = sceneAt(DetectedDoorState::CLOSED, 2.0, 0.0);
+  bumps.has_door = false;
+  bumps.boxes.push_back({-0.7, -0.08, -0.4, 0.0, 2.8});
+  bumps.boxes.push_back({0.4, -0.08, 0.7, 0.0, 2.8});
+  EXPECT_EQ(countDoors(bumps, detector), 0u);
+  bumps.camera_y = -3.5;  // now the view reaches the ceiling: no lintel between the bumps
+  EXPECT_EQ(countDoors(bumps, detector), 0u);
+  EXPECT_EQ(countDoors(bumps, DoorDetector(closedWithoutLintel())), 0u);
+  bumps.camera_y = -2.0;
+  EXPECT_EQ(countDoors(bumps, DoorDetector(closedWithoutLintel())), 1u);
+}
+
+TEST(DoorDetector, ClassifiesEachStateAtSeveralRangesAndAnglesWithKinectNoise)
+{
+  DoorDetector detector(closedWithoutLintel());
   std::uint64_t seed = 1;
   for (DetectedDoorState state : {DetectedDoorState::CLOSED, DetectedDoorState::OPEN, DetectedDoorState::HALF_OPEN})
   {
@@ -156,7 +187,7 @@ TEST(DoorDetector, FindsAHalfOpenLeafSwingingTowardsTheCamera)
 
 TEST(DoorDetector, ToleratesDisparityQuantisationWhenToldAboutIt)
 {
-  DoorDetectorConfig config;
+  DoorDetectorConfig config = closedWithoutLintel();
   config.quantisation_coefficient = 2.87e-3;  // Kinect v1: 1 / (8 * 580 px * 0.075 m)
   DoorDetector detector(config);
   std::uint64_t seed = 200;
@@ -174,7 +205,7 @@ TEST(DoorDetector, ToleratesDisparityQuantisationWhenToldAboutIt)
 
 TEST(DoorDetector, ToleratesManyMissingReturns)
 {
-  DoorDetector detector;
+  DoorDetector detector(closedWithoutLintel());
   for (DetectedDoorState state : {DetectedDoorState::CLOSED, DetectedDoorState::OPEN, DetectedDoorState::HALF_OPEN})
   {
     DoorScene s = sceneAt(state, 2.5, 0.2);
@@ -357,7 +388,7 @@ TEST(DoorDetector, ReadsItsConfigurationFromYaml)
     out << "row_step: 1.5\n";
   }
   EXPECT_FALSE(semantic_places::loadDoorDetectorConfig(path, {}, &d, &error));
-  EXPECT_EQ(semantic_places::doorDetectorConfigKeys().size(), 31u);
+  EXPECT_EQ(semantic_places::doorDetectorConfigKeys().size(), 32u);
 }
 
 TEST(DoorDetector, RowStepTwoGivesTheSameDoorsOnVgaFrames)

@@ -28,7 +28,8 @@
  *     behind is out of range). Anything else in front of the wall line rejects the candidate (an occluder).
  *  5. **Height.** The lower and upper halves of the band must both show the walls and the same state (the edges are
  *     vertical over the band); above the band, the first rows where the opening returns to the wall plane are the
- *     lintel: when seen, its height must lie in min_height..max_height.
+ *     lintel: when seen, its height must lie in min_height..max_height. A closed door needs its lintel seen
+ *     (closed_requires_lintel): otherwise it is the same as a recess between two bumps of the wall face.
  *
  * Output in the sensor's optical frame (REP 103: x right, y down, z forward): per door the centre and both edges at
  * floor height, centre_depth behind the wall face, the horizontal wall normal pointing to the sensor, width, height,
@@ -149,6 +150,9 @@ struct DoorDetectorConfig
   double half_open_min_fraction = 0.3;  ///< length of leaf seen from the hinge, in door widths
   double max_front_fraction = 0.15;     ///< share of the opening allowed in front of the wall (not a leaf)
   bool vertical_check = true;           ///< require the walls and the state in both halves of the band
+  /// Report a closed door only when its lintel is seen: without it a closed leaf set back a few cm looks exactly
+  /// like the wall between two pilasters or bumps of the wall face (no colour, no handle in a depth image).
+  bool closed_requires_lintel = true;
   /// The centre and the edges are reported this far behind the wall face: half the wall thickness puts them in the
   /// middle of the opening (doors.yaml's centre; 0.075 for the generated worlds' 15 cm walls), 0 on the face.
   double centre_depth = 0.075;

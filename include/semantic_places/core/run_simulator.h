@@ -175,6 +175,10 @@ struct ExtrusionConfig
   double wall_height = 2.8;           ///< m, walls, unknown cells and the ceiling
   double door_height = 2.05;          ///< m, door leaves and the underside of the lintel over a doorway
   double table_top_thickness = 0.04;  ///< m, tables are occupied in the map only at their legs
+  /// Closed leaves as a vertical plane on the wall's centre line, set back wall_thickness / 2 from both wall faces
+  /// (with the lintel above it), instead of their occupied cells (one cell row, flush with one face). Off by
+  /// default (runs stay byte-identical); simulate_run --closed-leaf-centred.
+  bool closed_leaf_centred = false;
 };
 
 /// Everything a run is made of. The defaults: 10 minutes, laser 10 Hz, odometry 20 Hz, a 360 deg / 360 beam /

@@ -8,8 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -1027,8 +1025,6 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       const OpeningEvidence e = det.evidence(fr.full, si.col1, sj.col0, lc, ld, ln, a, w, -1, 0.0);
       if (!(e.total > 0.5 * w))
       {
-        if (std::getenv("DOOR_DEBUG"))
-          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1053,16 +1049,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
         state = DetectedDoorState::OPEN;
         support = std::min(1.0, (e.through + e.wide_leaf + e.recess) / t);
       }
-      if (std::getenv("DOOR_DEBUG"))
-        std::fprintf(stderr,
-                     "cand %d-%d w=%.3f tot=%.3f front=%.3f copl=%.3f rec=%.3f (off %.3f ang %.3f) thr=%.3f leaf=%.3f "
-                     "ext=%.2f n=%d wide=%.3f ang=%.2f hinge=%d state=%d\n",
-                     si.col1, sj.col0, w, e.total, e.front, e.coplanar, e.recess, e.recess_offset, e.recess_angle,
-                     e.through, e.leaf, e.leaf_extent, e.leaf_count, e.wide_leaf, e.leaf_angle, e.hinge, (int)state);
       if (state == DetectedDoorState::UNKNOWN)
       {
-        if (std::getenv("DOOR_DEBUG"))
-          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1103,8 +1091,6 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
         }
         if (ew > c.max_width + c.width_tolerance)
         {
-          if (std::getenv("DOOR_DEBUG"))
-            std::fprintf(stderr, "  rej line %d\n", __LINE__);
           ++st.rejected;
           continue;
         }
@@ -1171,8 +1157,6 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       }
       if (!vertical_ok)
       {
-        if (std::getenv("DOOR_DEBUG"))
-          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1292,8 +1276,6 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       if (too_tall || no_walls || (std::isfinite(lintel) && lintel < c.min_height) ||
           (state == DetectedDoorState::CLOSED && c.closed_requires_lintel && !std::isfinite(lintel)))
       {
-        if (std::getenv("DOOR_DEBUG"))
-          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1305,8 +1287,6 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       }
       if (conf < c.min_confidence)
       {
-        if (std::getenv("DOOR_DEBUG"))
-          std::fprintf(stderr, "  rej line %d\n", __LINE__);
         ++st.rejected;
         continue;
       }
@@ -1363,8 +1343,6 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
     }
     else
     {
-      if (std::getenv("DOOR_DEBUG"))
-        std::fprintf(stderr, "  rej line %d\n", __LINE__);
       ++st.rejected;
     }
   }

@@ -200,6 +200,8 @@ if(CATKIN_ENABLE_TESTING)
   find_package(mrpt-obs REQUIRED)
   catkin_add_gtest(test_door_detector test/unit/test_door_detector.cpp)
   target_link_libraries(test_door_detector ${PROJECT_NAME}_doors mrpt::obs GTest::gtest_main)
+  catkin_add_gtest(test_door_evaluation test/unit/test_door_evaluation.cpp)
+  target_link_libraries(test_door_evaluation ${PROJECT_NAME}_doors GTest::gtest_main)
 endif()
 # [doors end]
 

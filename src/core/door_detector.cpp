@@ -296,6 +296,8 @@ bool DoorDetectorConfig::validate(std::string* error) const
     return fail("min_confidence: must lie in [0, 1]");
   if (row_step < 1)
     return fail("row_step: must be >= 1");
+  if (!(min_wall_top >= 0.0) || !(min_wall_top < max_height))
+    return fail("min_wall_top: must lie in [0, max_height)");
   if (!(centre_depth >= 0.0 && centre_depth < 0.5))
     return fail("centre_depth: must lie in [0, 0.5)");
   return true;
@@ -345,6 +347,7 @@ const std::vector<Field>& fields()
       {"max_front_fraction", &C::max_front_fraction, nullptr, nullptr},
       {"vertical_check", nullptr, nullptr, &C::vertical_check},
       {"closed_requires_lintel", nullptr, nullptr, &C::closed_requires_lintel},
+      {"min_wall_top", &C::min_wall_top, nullptr, nullptr},
       {"centre_depth", &C::centre_depth, nullptr, nullptr},
       {"min_confidence", &C::min_confidence, nullptr, nullptr},
       {"row_step", nullptr, &C::row_step, nullptr},
@@ -1171,6 +1174,7 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
       std::vector<float> offs, wall_offs;
       int not_wall_rows = 0;
       bool no_walls = false;
+      double wall_top = c.band_high;
       for (int v = H - 1; v >= 0; --v)  // bottom to top of the image
       {
         // Height of row v where the middle column's ray crosses the wall line.
@@ -1241,6 +1245,10 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
             }
           }
           not_wall_rows = walls ? 0 : not_wall_rows + 1;
+          if (walls)
+          {
+            wall_top = std::max(wall_top, hv);
+          }
           if (not_wall_rows >= 4)
           {
             no_walls = true;
@@ -1273,7 +1281,7 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
           break;
         }
       }
-      if (too_tall || no_walls || (std::isfinite(lintel) && lintel < c.min_height) ||
+      if (too_tall || no_walls || wall_top < c.min_wall_top || (std::isfinite(lintel) && lintel < c.min_height) ||
           (state == DetectedDoorState::CLOSED && c.closed_requires_lintel && !std::isfinite(lintel)))
       {
         ++st.rejected;

@@ -28,6 +28,11 @@ double DoorScores::stateAccuracy() const
   return true_positives == 0 ? 1.0 : static_cast<double>(state_correct) / static_cast<double>(true_positives);
 }
 
+double DoorScores::observableStateAccuracy() const
+{
+  return observable == 0 ? 1.0 : static_cast<double>(observable_correct) / static_cast<double>(observable);
+}
+
 double DoorScores::centreErrorQuantile(double q) const
 {
   if (centre_errors.empty())
@@ -80,9 +85,12 @@ void scoreDoorFrame(const std::vector<DoorPoint>& detections, const std::vector<
     {
       ++scores->confusion[ts][ds];
     }
-    if (truth[j].state == detections[i].state)
+    const bool correct = truth[j].state == detections[i].state;
+    scores->state_correct += correct ? 1 : 0;
+    if (truth[j].state_observable)
     {
-      ++scores->state_correct;
+      ++scores->observable;
+      scores->observable_correct += correct ? 1 : 0;
     }
   }
   for (std::size_t i = 0; i < detections.size(); ++i)

@@ -287,6 +287,19 @@ int main(int argc, char** argv)
           const double v = fy * q.y() / q.z() + cy;
           whole = whole && v >= 2.0 && v <= cv.height - 3.0;
         }
+        // A half-open leaf hidden behind the jamb (seen from its hinge side) looks open: its state is not observable.
+        if (d.state == DoorState::HALF_OPEN && ok)
+        {
+          PathPoint hinge, tip;
+          doorLeafSegment(world, d, &hinge, &tip);
+          bool seen = false;
+          for (double f : {0.3, 0.5, 0.7})
+          {
+            seen = seen || extruded.lineOfSight(cam.x(), cam.y(), cam.z(), hinge.x + f * (tip.x - hinge.x),
+                                                hinge.y + f * (tip.y - hinge.y), cam.z(), 0.05);
+          }
+          tp.state_observable = seen;
+        }
         tp.expected = whole;
         expected_total += whole ? 1 : 0;
         truth.push_back(tp);
@@ -365,6 +378,8 @@ int main(int argc, char** argv)
   out["precision"] = scores.precision();
   out["recall"] = scores.recall();
   out["state_accuracy"] = scores.stateAccuracy();
+  out["state_accuracy_leaf_in_view"] = scores.observableStateAccuracy();
+  out["state_observable"] = scores.observable;
   out["centre_error_median"] = scores.centre_errors.empty() ? 0.0 : scores.centreErrorQuantile(0.5);
   out["centre_error_p90"] = scores.centre_errors.empty() ? 0.0 : scores.centreErrorQuantile(0.9);
   out["width_error_median"] = width_errors.empty() ? 0.0 : width_errors[width_errors.size() / 2];
@@ -404,8 +419,9 @@ int main(int argc, char** argv)
   std::printf("frames %zu (%zu without a true pose), expected door sightings %zu\n", frames, no_pose, expected_total);
   std::printf("TP %zu  FP %zu  FN %zu  ignored %zu (detections of doors not expected in that frame)\n",
               scores.true_positives, scores.false_positives, scores.false_negatives, scores.ignored);
-  std::printf("precision %.4f  recall %.4f  state accuracy %.4f\n", scores.precision(), scores.recall(),
-              scores.stateAccuracy());
+  std::printf("precision %.4f  recall %.4f  state accuracy %.4f (%.4f over the %zu whose half-open leaf is in view)\n",
+              scores.precision(), scores.recall(), scores.stateAccuracy(), scores.observableStateAccuracy(),
+              scores.observable);
   std::printf("centre error median %.3f m, p90 %.3f m; width error median %.3f m; %.2f ms per frame\n",
               out["centre_error_median"].get<double>(), out["centre_error_p90"].get<double>(),
               out["width_error_median"].get<double>(), out["ms_per_frame"].get<double>());

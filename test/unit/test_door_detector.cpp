@@ -73,12 +73,13 @@ void expectDoor(const DoorScene& s, const DoorDetector& detector)
   EXPECT_LT(d.left_edge.x(), d.right_edge.x());
 }
 
-/// The detector with closed doors reported without their lintel in view (the camera at 1 m sees up to 2.05 m only
-/// from 2.5 m on), so that closed doors can be checked at every range.
+/// The detector without the checks that need a view up to the lintel (closed doors without their lintel, walls seen
+/// up to 1.95 m: the camera at 1 m sees that high only from 2.3-2.5 m on), so that every range can be checked.
 DoorDetectorConfig closedWithoutLintel()
 {
   DoorDetectorConfig c;
   c.closed_requires_lintel = false;
+  c.min_wall_top = 0.0;
   return c;
 }
 
@@ -118,7 +119,7 @@ TEST(DoorDetector, FindsAFrontalClosedDoorWhereItIs)
 TEST(DoorDetector, SeesTheLintelFromFarEnough)
 {
   const DoorScene s = sceneAt(DetectedDoorState::OPEN, 3.5, 0.0);
-  const std::vector<DetectedDoor> doors = DoorDetector().detect(renderDoorScene(s).cloud.view());
+  const std::vector<DetectedDoor> doors = DoorDetector().detect(renderDoorScene(s).cloud.view());  // defaults
   ASSERT_EQ(doors.size(), 1u);
   EXPECT_TRUE(doors[0].lintel_seen);
   EXPECT_NEAR(doors[0].height, 2.05, 0.05);
@@ -166,7 +167,7 @@ TEST(DoorDetector, ClassifiesEachStateAtSeveralRangesAndAnglesWithKinectNoise)
 
 TEST(DoorDetector, FindsAHalfOpenLeafSwingingTowardsTheCamera)
 {
-  DoorDetector detector;
+  DoorDetector detector(closedWithoutLintel());
   std::uint64_t seed = 100;
   for (double distance : {1.5, 2.5})
   {
@@ -217,7 +218,7 @@ TEST(DoorDetector, ToleratesManyMissingReturns)
 
 TEST(DoorDetector, FindsDoorsOfTheConfiguredWidthsOnly)
 {
-  DoorDetector detector;
+  DoorDetector detector(closedWithoutLintel());
   for (double width : {0.7, 1.2})
   {
     DoorScene s = sceneAt(DetectedDoorState::OPEN, 2.5, 0.0);
@@ -230,7 +231,7 @@ TEST(DoorDetector, FindsDoorsOfTheConfiguredWidthsOnly)
     s.width = width;
     EXPECT_EQ(countDoors(s, detector), 0u) << "width " << width;
   }
-  DoorDetectorConfig wide;
+  DoorDetectorConfig wide = closedWithoutLintel();
   wide.max_width = 1.8;
   DoorScene s = sceneAt(DetectedDoorState::OPEN, 3.0, 0.0);
   s.width = 1.6;
@@ -268,6 +269,19 @@ TEST(DoorDetector, FindsNoDoorWhereThereIsNone)
     s.boxes.push_back({0.45, -0.5, 1.45, 0.0, 1.2});
     addKinectNoise(&s, 301);
     EXPECT_EQ(countDoors(s, detector), 0u) << "cabinets";
+  }
+  // Two cabinets 1.6 m high seen from 1.2 m: the view ends at 1.5 m, so only min_wall_top (the walls beside a door
+  // are seen up to 1.95 m at least) tells the gap from an open door.
+  {
+    DoorScene s = sceneAt(DetectedDoorState::CLOSED, 1.7, 0.0);
+    s.has_door = false;
+    s.boxes.push_back({-1.45, -0.5, -0.45, 0.0, 1.6});
+    s.boxes.push_back({0.45, -0.5, 1.45, 0.0, 1.6});
+    addKinectNoise(&s, 303);
+    EXPECT_EQ(countDoors(s, detector), 0u) << "tall cabinets, near";
+    EXPECT_EQ(countDoors(s, DoorDetector(closedWithoutLintel())), 1u) << "tall cabinets, near, no min_wall_top";
+    s.camera_y = -3.5;  // from afar the view reaches above them
+    EXPECT_EQ(countDoors(s, DoorDetector(closedWithoutLintel())), 0u) << "tall cabinets, far";
   }
   // A person-sized box in front of the wall: an occluder, not a leaf.
   {
@@ -318,8 +332,9 @@ TEST(DoorDetector, ReadsStridedAndByteSwappedClouds)
   std::string error;
   ASSERT_TRUE(view.valid(buffer.size(), &error)) << error;
   EXPECT_FALSE(view.valid(buffer.size() - 1, &error));
-  const std::vector<DetectedDoor> a = DoorDetector().detect(cloud.view());
-  const std::vector<DetectedDoor> b = DoorDetector().detect(view);
+  const DoorDetector detector(closedWithoutLintel());
+  const std::vector<DetectedDoor> a = detector.detect(cloud.view());
+  const std::vector<DetectedDoor> b = detector.detect(view);
   ASSERT_EQ(a.size(), 1u);
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(a[0].centre, b[0].centre);
@@ -388,7 +403,7 @@ TEST(DoorDetector, ReadsItsConfigurationFromYaml)
     out << "row_step: 1.5\n";
   }
   EXPECT_FALSE(semantic_places::loadDoorDetectorConfig(path, {}, &d, &error));
-  EXPECT_EQ(semantic_places::doorDetectorConfigKeys().size(), 32u);
+  EXPECT_EQ(semantic_places::doorDetectorConfigKeys().size(), 33u);
 }
 
 TEST(DoorDetector, RowStepTwoGivesTheSameDoorsOnVgaFrames)

@@ -29,7 +29,9 @@
  *  5. **Height.** The lower and upper halves of the band must both show the walls and the same state (the edges are
  *     vertical over the band); above the band, the first rows where the opening returns to the wall plane are the
  *     lintel: when seen, its height must lie in min_height..max_height. A closed door needs its lintel seen
- *     (closed_requires_lintel): otherwise it is the same as a recess between two bumps of the wall face.
+ *     (closed_requires_lintel): otherwise it is the same as a recess between two bumps of the wall face. Above the
+ *     band the walls beside both edges must stay on the wall line, seen up to min_wall_top at least (furniture
+ *     with a gap between two pieces ends lower).
  *
  * Output in the sensor's optical frame (REP 103: x right, y down, z forward): per door the centre and both edges at
  * floor height, centre_depth behind the wall face, the horizontal wall normal pointing to the sensor, width, height,
@@ -153,6 +155,10 @@ struct DoorDetectorConfig
   /// Report a closed door only when its lintel is seen: without it a closed leaf set back a few cm looks exactly
   /// like the wall between two pilasters or bumps of the wall face (no colour, no handle in a depth image).
   bool closed_requires_lintel = true;
+  /// The walls beside both edges must be seen on the wall line up to at least this height above the floor (walls
+  /// reach the ceiling; the sides of a gap between two cabinets do not): 1.95 m rejects furniture up to that height
+  /// and needs the camera (1 m high, 45 deg vertical field of view) 2.3 m or more away. 0 = no requirement.
+  double min_wall_top = 1.95;
   /// The centre and the edges are reported this far behind the wall face: half the wall thickness puts them in the
   /// middle of the opening (doors.yaml's centre; 0.075 for the generated worlds' 15 cm walls), 0 on the face.
   double centre_depth = 0.075;

@@ -26,6 +26,9 @@ struct DoorPoint
   double y = 0.0;
   DetectedDoorState state = DetectedDoorState::UNKNOWN;
   bool expected = true;  ///< ground truth only: should be detected in this frame
+  /// Ground truth only: the state can be seen (false for a half-open door whose leaf is hidden from the camera: it
+  /// looks open).
+  bool state_observable = true;
 };
 
 /// Totals over frames.
@@ -34,8 +37,10 @@ struct DoorScores
   std::size_t true_positives = 0;
   std::size_t false_positives = 0;
   std::size_t false_negatives = 0;
-  std::size_t ignored = 0;        ///< detections of doors not expected in their frame
-  std::size_t state_correct = 0;  ///< true positives with the true state
+  std::size_t ignored = 0;             ///< detections of doors not expected in their frame
+  std::size_t state_correct = 0;       ///< true positives with the true state
+  std::size_t observable = 0;          ///< true positives whose state can be seen
+  std::size_t observable_correct = 0;  ///< ... and was detected
   /// confusion[true state][detected state], states indexed by DetectedDoorState (CLOSED, OPEN, HALF_OPEN, UNKNOWN).
   std::array<std::array<std::size_t, 4>, 4> confusion{};
   std::vector<double> centre_errors;  ///< m, per true positive
@@ -43,6 +48,8 @@ struct DoorScores
   double precision() const;      ///< TP / (TP + FP); 1 when nothing was detected
   double recall() const;         ///< TP / (TP + FN); 1 when nothing was expected
   double stateAccuracy() const;  ///< state_correct / TP; 1 without true positives
+  /// observable_correct / observable; 1 without such true positives.
+  double observableStateAccuracy() const;
   /// The q-quantile (0..1, linear interpolation) of the centre errors; NaN without true positives.
   double centreErrorQuantile(double q) const;
 };

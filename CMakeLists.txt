@@ -202,6 +202,25 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_door_detector ${PROJECT_NAME}_doors mrpt::obs GTest::gtest_main)
   catkin_add_gtest(test_door_evaluation test/unit/test_door_evaluation.cpp)
   target_link_libraries(test_door_evaluation ${PROJECT_NAME}_doors GTest::gtest_main)
+  # The nodelet on a 30 s simulated Kinect run, generated at build time by the package's own tools (55 MB: not
+  # committed) with recessed closed leaves.
+  set(DOOR_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/door_test)
+  add_custom_command(OUTPUT ${DOOR_TEST_DIR}/run.bag
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${DOOR_TEST_DIR}
+    COMMAND $<TARGET_FILE:generate_world> --seed 44 --out ${DOOR_TEST_DIR}/world
+    COMMAND $<TARGET_FILE:simulate_run> --world ${DOOR_TEST_DIR}/world --out ${DOOR_TEST_DIR}/run.bag --duration 30
+      --kinect --seed 44 --closed-leaf-centred --quiet
+    DEPENDS generate_world simulate_run
+    COMMENT "Simulating the door detector's test run"
+  )
+  add_custom_target(${PROJECT_NAME}_door_test_bag DEPENDS ${DOOR_TEST_DIR}/run.bag)
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_door_detector_ros test/rostest/door_detection.test test/ros/test_door_detector.cpp)
+  target_compile_definitions(test_door_detector_ros PRIVATE DOOR_TEST_BAG="${DOOR_TEST_DIR}/run.bag")
+  target_include_directories(test_door_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_door_detector_ros ${PROJECT_NAME}_doors ${catkin_LIBRARIES})
+  add_dependencies(test_door_detector_ros ${PROJECT_NAME}_door_test_bag ${PROJECT_NAME}_door_nodelets
+    ${PROJECT_NAME}_generate_messages_cpp)
 endif()
 # [doors end]
 

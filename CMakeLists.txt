@@ -192,7 +192,10 @@ install(TARGETS ${PROJECT_NAME}_doors ${PROJECT_NAME}_door_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
-install(TARGETS ${SEMANTIC_PLACES_DOOR_TOOLS} door_detector_node
+# Benchmark: ms per organized cloud (640 x 480 and 320 x 240 synthetic Kinect frames).
+add_executable(bench_doors src/bench/bench_doors.cpp)
+target_link_libraries(bench_doors ${PROJECT_NAME}_doors ${PROJECT_NAME}_core)
+install(TARGETS ${SEMANTIC_PLACES_DOOR_TOOLS} door_detector_node bench_doors
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)

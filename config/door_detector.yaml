@@ -71,13 +71,13 @@ vertical_check: true
 
 # --- State -----------------------------------------------------------------------------------------------------
 # Closed: a leaf parallel to the wall (max angle), at most closed_max_recess behind the wall line, covering at least
-# closed_min_fraction of the opening. Defaults: 0.15, 0.7, 0.1 (6 deg)
-closed_max_recess: 0.15
+# closed_min_fraction of the opening. Defaults: 0.22, 0.7, 0.1 (6 deg)
+closed_max_recess: 0.22
 closed_min_fraction: 0.7
 closed_max_angle: 0.1
 # Open: at least open_min_fraction of the opening lies through_depth or more behind the wall line (or has no return).
-# Defaults: 0.25, 0.6
-through_depth: 0.25
+# Defaults: 0.3, 0.6
+through_depth: 0.3
 open_min_fraction: 0.6
 # Half-open: a leaf line from one edge at half_open_min_angle..half_open_max_angle to the wall, seen over at least
 # half_open_min_fraction of the door width. Defaults: 0.1745 (10 deg), 1.3963 (80 deg), 0.3

@@ -483,6 +483,7 @@ struct OpeningEvidence
   double coplanar = 0.0;       ///< on the wall line
   double recess = 0.0;         ///< behind the line, up to closed_max_recess
   double through = 0.0;        ///< beyond through_depth or no return
+  double mid = 0.0;            ///< between closed_max_recess and through_depth behind the line
   double leaf = 0.0;           ///< on the half-open leaf line
   double wide_leaf = 0.0;      ///< on a leaf line at >= half_open_max_angle (an open leaf)
   double recess_offset = 0.0;  ///< mean offset of the recess points
@@ -715,6 +716,10 @@ public:
         else if (col.off >= c_.through_depth)
         {
           e.through += weight;
+        }
+        else
+        {
+          e.mid += weight;
         }
       }
       cols.push_back(col);
@@ -1148,8 +1153,8 @@ std::vector<DetectedDoor> DoorDetector::detect(const CloudView& cloud, DoorDetec
           }
           else
           {
-            agree =
-                h.through + h.wide_leaf + h.recess >= 0.5 * h.total && h.front <= 2.0 * c.max_front_fraction * h.total;
+            agree = h.through + h.wide_leaf + h.recess + h.mid >= 0.5 * h.total &&
+                    h.front <= 2.0 * c.max_front_fraction * h.total;
           }
           if (!agree)
           {

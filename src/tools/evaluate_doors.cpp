@@ -287,16 +287,24 @@ int main(int argc, char** argv)
           const double v = fy * q.y() / q.z() + cy;
           whole = whole && v >= 2.0 && v <= cv.height - 3.0;
         }
-        // A half-open leaf hidden behind the jamb (seen from its hinge side) looks open: its state is not observable.
+        // A half-open leaf hidden behind the jamb (seen from its hinge side) or seen edge-on looks open: its state is
+        // not observable.
         if (d.state == DoorState::HALF_OPEN && ok)
         {
           PathPoint hinge, tip;
           doorLeafSegment(world, d, &hinge, &tip);
+          // In line of sight and not at a grazing incidence (the depth camera returns nothing beyond
+          // DepthCameraConfig::max_incidence).
+          const Eigen::Vector2d leaf(tip.x - hinge.x, tip.y - hinge.y);
+          const Eigen::Vector2d leaf_normal = Eigen::Vector2d(-leaf.y(), leaf.x()).normalized();
+          const double max_incidence = DepthCameraConfig().max_incidence;
           bool seen = false;
           for (double f : {0.3, 0.5, 0.7})
           {
-            seen = seen || extruded.lineOfSight(cam.x(), cam.y(), cam.z(), hinge.x + f * (tip.x - hinge.x),
-                                                hinge.y + f * (tip.y - hinge.y), cam.z(), 0.05);
+            const Eigen::Vector2d p(hinge.x + f * leaf.x(), hinge.y + f * leaf.y());
+            const Eigen::Vector2d ray = (p - cam.head<2>()).normalized();
+            seen = seen || (std::acos(std::min(1.0, std::fabs(ray.dot(leaf_normal)))) <= max_incidence &&
+                            extruded.lineOfSight(cam.x(), cam.y(), cam.z(), p.x(), p.y(), cam.z(), 0.05));
           }
           tp.state_observable = seen;
         }

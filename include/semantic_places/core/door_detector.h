@@ -142,10 +142,10 @@ struct DoorDetectorConfig
   double min_wall_length = 0.15;        ///< each edge needs a wall segment at least this long beside it
   double collinear_angle = 0.14;        ///< max angle between the two wall segments (8 deg)
   double collinear_offset = 0.05;       ///< max offset of one wall segment from the other's line
-  double closed_max_recess = 0.15;      ///< a closed leaf is at most this far behind the wall line
+  double closed_max_recess = 0.22;      ///< a closed leaf is at most this far behind the wall line
   double closed_min_fraction = 0.7;     ///< share of the opening a closed leaf covers
   double closed_max_angle = 0.1;        ///< max angle of the closed leaf's plane to the wall (6 deg)
-  double through_depth = 0.25;          ///< open: the opening's points lie at least this far behind the wall line
+  double through_depth = 0.3;           ///< open: the opening's points lie at least this far behind the wall line
   double open_min_fraction = 0.6;       ///< share of the opening that must be "through" for an open door
   double half_open_min_angle = 0.1745;  ///< leaf angle range of a half-open door (10..80 deg)
   double half_open_max_angle = 1.3963;

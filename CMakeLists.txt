@@ -205,6 +205,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_door_detector ${PROJECT_NAME}_doors mrpt::obs GTest::gtest_main)
   catkin_add_gtest(test_door_evaluation test/unit/test_door_evaluation.cpp)
   target_link_libraries(test_door_evaluation ${PROJECT_NAME}_doors GTest::gtest_main)
+  catkin_add_gtest(test_door_tools test/unit/test_door_tools.cpp)
+  target_compile_definitions(test_door_tools PRIVATE TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_link_libraries(test_door_tools ${PROJECT_NAME}_doors nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(test_door_tools detect_doors evaluate_doors)
   # The nodelet on a 30 s simulated Kinect run, generated at build time by the package's own tools (55 MB: not
   # committed) with recessed closed leaves.
   set(DOOR_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/door_test)

@@ -162,6 +162,83 @@ endforeach()
 # =====================================================================================================================
 # Kinect door detection (issue 6): ROS-free PCL detector library, nodelet library, tools, tests.
 # [doors begin]
+# ROS-free detector library (OpenCV, Eigen; it reads clouds through a zero-copy CloudView, so it needs no PCL).
+add_library(${PROJECT_NAME}_doors SHARED
+  src/core/door_detector.cpp
+  src/core/door_evaluation.cpp
+  src/core/door_scene.cpp
+)
+target_include_directories(${PROJECT_NAME}_doors PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_doors PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PRIVATE yaml-cpp)
+set_target_properties(${PROJECT_NAME}_doors PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+# Tools: detect_doors (bag or PCD; PCL only for reading PCD files) and evaluate_doors (generated world + its run).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+set(SEMANTIC_PLACES_DOOR_TOOLS detect_doors evaluate_doors)
+foreach(tool ${SEMANTIC_PLACES_DOOR_TOOLS})
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_include_directories(${tool} SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${tool} ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_doors ${PROJECT_NAME}_core ${catkin_LIBRARIES}
+    nlohmann_json::nlohmann_json)
+  add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
+endforeach()
+target_include_directories(detect_doors SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(detect_doors ${PCL_LIBRARIES})
+# The DoorDetector nodelet in its own library (no MRPT: it loads into a camera driver's manager) and its node.
+add_library(${PROJECT_NAME}_door_nodelets src/nodelets/door_detector_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_door_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_doors ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_door_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_door_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(door_detector_node src/nodes/door_detector_node.cpp)
+target_include_directories(door_detector_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(door_detector_node ${catkin_LIBRARIES})
+add_dependencies(door_detector_node ${PROJECT_NAME}_door_nodelets)
+install(TARGETS ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_doors
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# Benchmark: ms per organized cloud (640 x 480 and 320 x 240 synthetic Kinect frames).
+add_executable(bench_doors src/bench/bench_doors.cpp)
+target_link_libraries(bench_doors ${PROJECT_NAME}_doors ${PROJECT_NAME}_core)
+install(TARGETS bench_doors detect_doors door_detector_node evaluate_doors
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  # The real RGB-D frame of mrpt-common is read with MRPT in the test only.
+  find_package(mrpt-obs REQUIRED)
+  catkin_add_gtest(test_door_detector test/unit/test_door_detector.cpp)
+  target_link_libraries(test_door_detector ${PROJECT_NAME}_doors mrpt::obs GTest::gtest_main)
+  catkin_add_gtest(test_door_evaluation test/unit/test_door_evaluation.cpp)
+  target_link_libraries(test_door_evaluation ${PROJECT_NAME}_doors GTest::gtest_main)
+  catkin_add_gtest(test_door_tools test/unit/test_door_tools.cpp)
+  target_compile_definitions(test_door_tools PRIVATE TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_link_libraries(test_door_tools ${PROJECT_NAME}_doors nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(test_door_tools detect_doors evaluate_doors)
+  # The nodelet on a 30 s simulated Kinect run, generated at build time by the package's own tools (55 MB: not
+  # committed) with recessed closed leaves.
+  set(DOOR_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/door_test)
+  add_custom_command(OUTPUT ${DOOR_TEST_DIR}/run.bag
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${DOOR_TEST_DIR}
+    COMMAND $<TARGET_FILE:generate_world> --seed 44 --out ${DOOR_TEST_DIR}/world
+    COMMAND $<TARGET_FILE:simulate_run> --world ${DOOR_TEST_DIR}/world --out ${DOOR_TEST_DIR}/run.bag --duration 30
+      --kinect --seed 44 --closed-leaf-centred --quiet
+    DEPENDS generate_world simulate_run
+    COMMENT "Simulating the door detector's test run"
+  )
+  add_custom_target(${PROJECT_NAME}_door_test_bag DEPENDS ${DOOR_TEST_DIR}/run.bag)
+  # The package's find_package(rostest) comes later in this file; catkin_lint would call this one a duplicate.
+  if(NOT COMMAND add_rostest_gtest)
+    #catkin_lint: skip
+    find_package(rostest REQUIRED)
+  endif()
+  add_rostest_gtest(test_door_detector_ros test/rostest/door_detection.test test/ros/test_door_detector.cpp)
+  target_compile_definitions(test_door_detector_ros PRIVATE DOOR_TEST_BAG="${DOOR_TEST_DIR}/run.bag")
+  target_include_directories(test_door_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_door_detector_ros ${PROJECT_NAME}_doors ${catkin_LIBRARIES})
+  add_dependencies(test_door_detector_ros ${PROJECT_NAME}_door_test_bag ${PROJECT_NAME}_door_nodelets
+    ${PROJECT_NAME}_generate_messages_cpp)
+endif()
 # [doors end]
 
 # =====================================================================================================================

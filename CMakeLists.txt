@@ -161,6 +161,40 @@ endforeach()
 # =====================================================================================================================
 # Vision: object detectors and panoramic counts (issue 7): ROS-free library, nodelet library, tools, tests.
 # [vision begin]
+# OpenCV's imported module targets (objdetect, dnn, videoio) exist after the find_package(OpenCV) above; check them
+# here rather than calling find_package(OpenCV) again, which would replace OpenCV_LIBS for the other areas.
+foreach(sp_vision_module opencv_objdetect opencv_dnn opencv_videoio)
+  if(NOT TARGET ${sp_vision_module})
+    message(FATAL_ERROR "semantic_places vision needs the OpenCV module ${sp_vision_module} (libopencv-dev)")
+  endif()
+endforeach()
+add_library(${PROJECT_NAME}_vision SHARED
+  src/core/object_detector.cpp
+  src/core/panoramic_counts.cpp
+)
+target_include_directories(${PROJECT_NAME}_vision PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_vision PUBLIC ${PROJECT_NAME}_core opencv_objdetect opencv_dnn opencv_imgproc
+  PRIVATE yaml-cpp)
+set_target_properties(${PROJECT_NAME}_vision PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+install(TARGETS ${PROJECT_NAME}_vision
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# Tools: the paper's laser vs laser + vision experiment on generated worlds.
+add_executable(vision_experiment src/tools/vision_experiment.cpp)
+target_link_libraries(vision_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_vision ${PROJECT_NAME}_core
+  nlohmann_json::nlohmann_json)
+install(TARGETS vision_experiment
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_object_detector test_panoramic_counts test_vision_model)
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} ${PROJECT_NAME}_vision ${PROJECT_NAME}_core opencv_videoio opencv_imgcodecs
+      GTest::gtest_main)
+  endforeach()
+endif()
 # [vision end]
 
 # =====================================================================================================================

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <algorithm>
 #include <sstream>
 
 namespace semantic_places
@@ -134,7 +135,13 @@ bool PlaceClassifier::fromModel(PlaceModel model, PlaceClassifier* out, std::str
              std::to_string(LaserFeatureExtractor::VERSION) + "; retrain the model";
     return false;
   }
-  if (!checkFeatureCompatibility(model, extractor->featureSetId(), extractor->names(), error))
+  // A laser + vision model expects the laser features followed by the vision counts (place_model.h).
+  std::vector<std::string> names = extractor->names();
+  for (const std::string& t : model.vision_types)
+  {
+    names.push_back(visionFeatureName(t));
+  }
+  if (!checkFeatureCompatibility(model, extractor->featureSetId(), names, error))
   {
     return false;
   }
@@ -155,11 +162,36 @@ bool PlaceClassifier::fromModel(PlaceModel model, PlaceClassifier* out, std::str
 
 bool PlaceClassifier::classify(const LaserScan& scan, PlaceEstimate* out, std::string* error) const
 {
+  if (!model_.vision_types.empty())
+  {
+    *error = "the model also needs " + std::to_string(model_.vision_types.size()) +
+             " vision counts; use classify(scan, vision_counts, ...)";
+    return false;
+  }
   std::vector<float> x(extractor_->size());
   if (!extractor_->extract(scan, policy_, x.data(), error))
   {
     return false;
   }
+  classifyFeatures(x.data(), out);
+  return true;
+}
+
+bool PlaceClassifier::classify(const LaserScan& scan, const std::vector<float>& vision_counts, PlaceEstimate* out,
+                               std::string* error) const
+{
+  if (vision_counts.size() != model_.vision_types.size())
+  {
+    *error = "the model needs " + std::to_string(model_.vision_types.size()) + " vision counts, got " +
+             std::to_string(vision_counts.size());
+    return false;
+  }
+  std::vector<float> x(extractor_->size() + vision_counts.size());
+  if (!extractor_->extract(scan, policy_, x.data(), error))
+  {
+    return false;
+  }
+  std::copy(vision_counts.begin(), vision_counts.end(), x.begin() + static_cast<std::ptrdiff_t>(extractor_->size()));
   classifyFeatures(x.data(), out);
   return true;
 }

@@ -523,6 +523,25 @@ PlaceModel parseModel(const YAML::Node& root)
     m.hmm = parseHmm(requireMap(hmm, "hmm"), m.classes);
     m.hmm_notes = readPairs(hmm["notes"], "hmm.notes");
   }
+  const YAML::Node vision = root["vision"];
+  if (vision.IsDefined() && !vision.IsNull())
+  {
+    const YAML::Node types = child(requireMap(vision, "vision"), "types", "vision");
+    m.vision_types = readStrings(types, "vision.types");
+    if (m.vision_types.size() > m.feature_names.size())
+    {
+      fail(at("vision.types", types), "more vision types than features");
+    }
+    const std::size_t first = m.feature_names.size() - m.vision_types.size();
+    for (std::size_t i = 0; i < m.vision_types.size(); ++i)
+    {
+      if (m.feature_names[first + i] != visionFeatureName(m.vision_types[i]))
+      {
+        fail(at("vision.types", types), "feature " + std::to_string(first + i) + " should be '" +
+                                            visionFeatureName(m.vision_types[i]) + "'");
+      }
+    }
+  }
   return m;
 }
 
@@ -630,6 +649,25 @@ bool placeModelToYaml(const PlaceModel& model, std::string* yaml, std::string* e
   if (problem.empty())
   {
     uniqueKeys(model.hmm_notes, "hmm.notes", &problem);
+  }
+  if (problem.empty() && !model.vision_types.empty())
+  {
+    if (model.vision_types.size() > model.feature_names.size())
+    {
+      problem = "vision: more vision types than features";
+    }
+    else
+    {
+      const std::size_t first = model.feature_names.size() - model.vision_types.size();
+      for (std::size_t i = 0; i < model.vision_types.size() && problem.empty(); ++i)
+      {
+        if (model.feature_names[first + i] != visionFeatureName(model.vision_types[i]))
+        {
+          problem = "vision: feature " + std::to_string(first + i) + " should be '" +
+                    visionFeatureName(model.vision_types[i]) + "'";
+        }
+      }
+    }
   }
   if (!problem.empty())
   {
@@ -756,6 +794,17 @@ bool placeModelToYaml(const PlaceModel& model, std::string* yaml, std::string* e
     emitMatrix(&out, "transition_move", h.transition_move, h.size());
     emitMatrix(&out, "transition_stay", h.transition_stay, h.size());
     emitPairs(&out, "notes", model.hmm_notes);
+    out << YAML::EndMap;
+  }
+  if (!model.vision_types.empty())
+  {
+    out << YAML::Key << "vision" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "types" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& t : model.vision_types)
+    {
+      out << t;
+    }
+    out << YAML::EndSeq;
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

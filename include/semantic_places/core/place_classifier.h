@@ -42,9 +42,21 @@ public:
   /// Wraps an in-memory model after the same checks.
   static bool fromModel(PlaceModel model, PlaceClassifier* out, std::string* error);
 
-  /// Classifies a raw scan; false (with the reason) when the scan has no valid beam or unusable geometry.
+  /// Classifies a raw scan; false (with the reason) when the scan has no valid beam or unusable geometry, or when
+  /// the model also needs vision counts (usesVision()).
   bool classify(const LaserScan& scan, PlaceEstimate* out, std::string* error) const;
-  /// Classifies a feature vector of extractor().size() values.
+  /**
+   * Classifies a raw scan with the panoramic vision counts of a laser + vision model (panoramic_counts.h), one per
+   * model().vision_types entry, in that order; false with the reason on a bad scan or a wrong count size.
+   */
+  bool classify(const LaserScan& scan, const std::vector<float>& vision_counts, PlaceEstimate* out,
+                std::string* error) const;
+  /// True when the model has vision count features after the laser features.
+  bool usesVision() const
+  {
+    return !model_.vision_types.empty();
+  }
+  /// Classifies a feature vector of extractor().size() values (plus the vision counts for a vision model).
   void classifyFeatures(const float* features, PlaceEstimate* out) const;
 
   const PlaceModel& model() const

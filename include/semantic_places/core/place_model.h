@@ -37,6 +37,9 @@
  *   transition_move: [[0.95, 0.04, 0.01], ...] # P(xi_t = j | xi_{t-1} = i, MOVE)
  *   transition_stay: [[0.99, 0.005, 0.005], ...]
  *   notes: {observation: "...", ...}     # optional free key/values (how the matrices were estimated)
+ * vision:                                # optional (panoramic_counts.h); files without it are laser-only models
+ *   types: [monitor, coffee_machine]     # object types of the vision count features, which are the last
+ *                                        # features, named vision_count_<type> (Rottmann et al.: counts per type)
  * @endcode
  * threshold: h = +1 if p f < p theta, else -1 (Rottmann et al. 2005, Eq. 1); interval: h = p if
  * theta_lo < f < theta_hi, else -p (Eq. 2). Floating-point numbers are written in the shortest form that reads back
@@ -74,7 +77,18 @@ struct PlaceModel
   DecisionList classifier;
   std::optional<HmmModel> hmm;                                 ///< the temporal filter's model, when estimated
   std::vector<std::pair<std::string, std::string>> hmm_notes;  ///< free key/values of hmm.notes (provenance)
+  /// Object types of the panoramic vision count features (empty: a laser-only model). The last
+  /// vision_types.size() feature_names are visionFeatureName(type) of these types, in this order.
+  std::vector<std::string> vision_types;
 };
+
+/// Prefix of the vision count feature names.
+constexpr const char* VISION_FEATURE_PREFIX = "vision_count_";
+/// Name of the vision count feature of an object type: "vision_count_<type>".
+inline std::string visionFeatureName(const std::string& type)
+{
+  return VISION_FEATURE_PREFIX + type;
+}
 
 /**
  * Writes model as YAML to path atomically (temporary file in the same folder, then rename).

@@ -1,9 +1,9 @@
 #include "semantic_places/core/place_classifier.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <algorithm>
 #include <sstream>
 
 namespace semantic_places

@@ -537,8 +537,8 @@ PlaceModel parseModel(const YAML::Node& root)
     {
       if (m.feature_names[first + i] != visionFeatureName(m.vision_types[i]))
       {
-        fail(at("vision.types", types), "feature " + std::to_string(first + i) + " should be '" +
-                                            visionFeatureName(m.vision_types[i]) + "'");
+        fail(at("vision.types", types),
+             "feature " + std::to_string(first + i) + " should be '" + visionFeatureName(m.vision_types[i]) + "'");
       }
     }
   }

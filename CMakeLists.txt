@@ -188,12 +188,47 @@ target_link_libraries(vision_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NA
 install(TARGETS vision_experiment
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+# The ObjectDetector nodelet in its own library (loadable into a camera driver's manager) and its node.
+add_library(${PROJECT_NAME}_vision_nodelets src/nodelets/object_detector_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_vision_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_vision_nodelets ${PROJECT_NAME}_vision ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_vision_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_vision_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(object_detector_node src/nodes/object_detector_node.cpp)
+target_include_directories(object_detector_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(object_detector_node ${catkin_LIBRARIES})
+add_dependencies(object_detector_node ${PROJECT_NAME}_vision_nodelets)
+# make_image_bag: video / image frames -> a bag of sensor_msgs/Image + CameraInfo.
+add_executable(make_image_bag src/tools/make_image_bag.cpp)
+target_include_directories(make_image_bag SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(make_image_bag ${PROJECT_NAME}_tool_common opencv_videoio opencv_imgcodecs opencv_imgproc
+  ${catkin_LIBRARIES})
+install(TARGETS ${PROJECT_NAME}_vision_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# bench_vision: ms per 640x480 image per detector on one core.
+add_executable(bench_vision src/bench/bench_vision.cpp)
+target_link_libraries(bench_vision ${PROJECT_NAME}_vision opencv_videoio opencv_imgcodecs nlohmann_json::nlohmann_json)
+install(TARGETS object_detector_node make_image_bag bench_vision
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 if(CATKIN_ENABLE_TESTING)
   foreach(t test_object_detector test_panoramic_counts test_vision_model)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} ${PROJECT_NAME}_vision ${PROJECT_NAME}_core opencv_videoio opencv_imgcodecs
       GTest::gtest_main)
   endforeach()
+  # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag.
+  find_package(rostest REQUIRED)
+  add_rostest_gtest(test_object_detector_ros test/rostest/object_detection.test test/ros/test_object_detector.cpp)
+  target_include_directories(test_object_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_object_detector_ros ${catkin_LIBRARIES})
+  target_compile_definitions(test_object_detector_ros PRIVATE
+    MAKE_IMAGE_BAG="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/make_image_bag")
+  add_dependencies(test_object_detector_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_vision_nodelets
+    make_image_bag)
 endif()
 # [vision end]
 

@@ -18,5 +18,16 @@
   <!-- [localization plugins] -->
   <!-- [doors plugins] -->
   <!-- [vision plugins] -->
+  <library path="lib/libsemantic_places_vision_nodelets">
+    <class name="semantic_places/ObjectDetector" type="semantic_places::ObjectDetectorNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>
+        Objects (OpenCV Haar/LBP cascades, HOG people detector, a user-supplied DNN) in each image on `image`
+        (image_transport, with `camera_info` and optionally an aligned `depth`), published as
+        semantic_places/ObjectDetections on `objects` (bearing, range, box, map position when tf allows), boxes on
+        `debug_image` while subscribed. Subscribes only while `objects` or `debug_image` has subscribers.
+      </description>
+    </class>
+  </library>
   <!-- [fusion plugins] -->
 </class_libraries>

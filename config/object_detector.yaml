@@ -9,12 +9,13 @@ cascades:                       # [file, class] pairs; the class is mapped to a 
   - {file: haarcascade_profileface.xml, class: profile_face}
   - {file: haarcascade_fullbody.xml, class: full_body}
   - {file: haarcascade_upperbody.xml, class: upper_body}
-cascade_scale_factor: 1.1       # pyramid step of detectMultiScale (> 1)
+cascade_scale_factor: 1.2       # pyramid step of detectMultiScale (> 1); 1.1 finds a little more, 2-4x slower
 cascade_min_neighbors: 3        # raw detections needed to keep one (>= 0)
-cascade_min_size: 24            # px, smallest object side (>= 0)
+cascade_min_size: 40            # px, smallest object side (>= 0) in the original image
 use_hog: false                  # OpenCV's built-in HOG people detector (64 x 128 window; ~4x slower than a cascade)
 hog_hit_threshold: 0.0          # SVM margin a window needs
-max_image_width: 640            # px; wider images are downscaled before detection (0 = never)
+hog_max_image_width: 0          # px; the HOG window is 64 x 128, so people need >= 128 px: 0 = never downscale
+max_image_width: 320            # px; wider images are downscaled before the cascades (0 = never); bench_vision
 dnn_model: ""                   # user-supplied DNN (Darknet .weights, .onnx, Caffe .caffemodel); "" = none
 dnn_config: ""                  # .cfg (Darknet) / .prototxt (Caffe); "" for ONNX
 dnn_classes: ""                 # class-name file, one name per line (e.g. /usr/share/darknet/data/coco.names)

@@ -33,7 +33,7 @@ defaults:
       centre_table_probability: 0.3
       objects:
         coffee_machine: {placement: surface, probability: 0.9, max_count: 1, z: 0.2, width: 0.3, depth: 0.35, on: [desk, bench, table]}
-        sink: {placement: wall, probability: 0.9, max_count: 1, z: 0.9, width: 0.6, depth: 0.45}
+        sink: {placement: wall, probability: 0.9, max_count: 1, z: 0.9, width: 0.6, depth: 0.45, on: []}
         microwave: {placement: surface, probability: 0.6, max_count: 1, z: 0.15, width: 0.5, depth: 0.35, on: [desk, bench, table]}
         fridge: {placement: floor_wall, probability: 0.0, max_count: 1, z: 0.9, width: 0.6, depth: 0.65}
     lab:

@@ -165,7 +165,7 @@ endforeach()
 # here rather than calling find_package(OpenCV) again, which would replace OpenCV_LIBS for the other areas.
 foreach(sp_vision_module opencv_objdetect opencv_dnn opencv_videoio)
   if(NOT TARGET ${sp_vision_module})
-    message(FATAL_ERROR "semantic_places vision needs the OpenCV module ${sp_vision_module} (libopencv-dev)")
+    message(FATAL_ERROR "${PROJECT_NAME}: the vision area needs the OpenCV module ${sp_vision_module} (libopencv-dev)")
   endif()
 endforeach()
 add_library(${PROJECT_NAME}_vision SHARED
@@ -211,7 +211,7 @@ install(TARGETS ${PROJECT_NAME}_vision_nodelets
 # bench_vision: ms per 640x480 image per detector on one core.
 add_executable(bench_vision src/bench/bench_vision.cpp)
 target_link_libraries(bench_vision ${PROJECT_NAME}_vision opencv_videoio opencv_imgcodecs nlohmann_json::nlohmann_json)
-install(TARGETS object_detector_node make_image_bag bench_vision
+install(TARGETS bench_vision make_image_bag object_detector_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)
@@ -220,15 +220,21 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} ${PROJECT_NAME}_vision ${PROJECT_NAME}_core opencv_videoio opencv_imgcodecs
       GTest::gtest_main)
   endforeach()
-  # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag.
-  find_package(rostest REQUIRED)
-  add_rostest_gtest(test_object_detector_ros test/rostest/object_detection.test test/ros/test_object_detector.cpp)
+  # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag. The rostest is registered as
+  # add_rostest() does (rostest-extras.cmake), because find_package(rostest) belongs to the common testing section
+  # below, after this block.
+  catkin_add_executable_with_gtest(test_object_detector_ros test/ros/test_object_detector.cpp)
   target_include_directories(test_object_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_object_detector_ros ${catkin_LIBRARIES})
   target_compile_definitions(test_object_detector_ros PRIVATE
     MAKE_IMAGE_BAG="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/make_image_bag")
   add_dependencies(test_object_detector_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_vision_nodelets
     make_image_bag)
+  catkin_run_tests_target("rostest" "test_rostest_object_detection.test" "rostest-test_rostest_object_detection.xml"
+    COMMAND "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} \
+--results-filename test_rostest_object_detection.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
+${PROJECT_SOURCE_DIR}/test/rostest/object_detection.test"
+    DEPENDENCIES test_object_detector_ros)
 endif()
 # [vision end]
 

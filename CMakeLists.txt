@@ -188,6 +188,8 @@ target_link_libraries(vision_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NA
 install(TARGETS vision_experiment
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+# The PlaceClassifier nodelet takes vision counts for laser + vision models (PanoramaAccumulator).
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_vision)
 # The ObjectDetector nodelet in its own library (loadable into a camera driver's manager) and its node.
 add_library(${PROJECT_NAME}_vision_nodelets src/nodelets/object_detector_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_vision_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -220,6 +222,11 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${t} ${PROJECT_NAME}_vision ${PROJECT_NAME}_core opencv_videoio opencv_imgcodecs
       GTest::gtest_main)
   endforeach()
+  catkin_add_gtest(test_vision_tools test/unit/test_vision_tools.cpp)
+  target_compile_definitions(test_vision_tools PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_link_libraries(test_vision_tools GTest::gtest_main)
+  add_dependencies(test_vision_tools bench_vision make_image_bag vision_experiment)
   # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag. The rostest is registered as
   # add_rostest() does (rostest-extras.cmake), because find_package(rostest) belongs to the common testing section
   # below, after this block.

@@ -9,8 +9,10 @@
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <semantic_places/LaserFeatures.h>
+#include <semantic_places/ObjectDetections.h>
 #include <semantic_places/PlaceClassification.h>
 #include <semantic_places/core/hmm_filter.h>
+#include <semantic_places/core/panoramic_counts.h>
 #include <semantic_places/core/place_classifier.h>
 #include <semantic_places/ros/scan_conversion.h>
 #include <sensor_msgs/LaserScan.h>
@@ -82,6 +84,10 @@ private:
   void onInit() override;
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
   void featuresCb(const semantic_places::LaserFeatures::ConstPtr& msg);
+  /// Laser + vision models (issue 7): per-frame detections on `objects` into the panorama accumulator.
+  void objectsCb(const semantic_places::ObjectDetections::ConstPtr& msg);
+  /// Classifies with the current panoramic counts; false (with the reason) before a full observation.
+  bool classifyWithVision(const LaserScan& scan, PlaceEstimate* estimate, std::string* error);
   bool resetCb(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
   /// Filters the estimate (or copies it when there is no HMM) and publishes the message for header.
   void publish(const std_msgs::Header& header, const PlaceEstimate& estimate);
@@ -115,6 +121,9 @@ private:
   double last_yaw_ = 0.0;
 
   ros::Subscriber sub_;
+  ros::Subscriber objects_sub_;  ///< laser + vision models only
+  std::mutex panorama_mutex_;    ///< objectsCb and scanCb may run on different threads
+  PanoramaAccumulator panorama_;
   ros::Publisher pub_;
   ros::Publisher markers_pub_;
   int path_max_points_ = 5000;
@@ -225,6 +234,26 @@ void PlaceClassifierNodelet::onInit()
                  odom_frame_.c_str(), base_frame_.c_str());
   }
 
+  if (classifier_.usesVision())
+  {
+    PanoramaConfig pc;
+    std::string mode = "images";
+    pnh.param("vision_mode", mode, mode);
+    pnh.param("vision_images", pc.images, pc.images);
+    pnh.param("vision_window", pc.window, pc.window);
+    pnh.param("vision_min_score", pc.min_score, pc.min_score);
+    pc.types = classifier_.model().vision_types;
+    if (!parsePanoramaMode(mode, &pc.mode) || !pc.validate(&error) || !use_scan)
+    {
+      NODELET_FATAL(
+          "laser + vision model %s: ~vision_mode must be images or time_window, ~vision_images >= 1, "
+          "~vision_window > 0 s, ~vision_min_score in [0, 1] and ~use_scan true (%s); not subscribing",
+          model_path.c_str(), error.c_str());
+      return;
+    }
+    panorama_ = PanoramaAccumulator(pc);
+    objects_sub_ = nh.subscribe("objects", 10, &PlaceClassifierNodelet::objectsCb, this);
+  }
   pub_ = nh.advertise<semantic_places::PlaceClassification>("place", 10);
   markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("place_markers", 2);
   updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -259,7 +288,8 @@ void PlaceClassifierNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   fromRosScan(*msg, &scan);
   PlaceEstimate estimate;
   std::string error;
-  if (!classifier_.classify(scan, &estimate, &error))
+  if (!(classifier_.usesVision() ? classifyWithVision(scan, &estimate, &error)
+                                 : classifier_.classify(scan, &estimate, &error)))
   {
     ++skipped_;
     NODELET_WARN_THROTTLE(5.0, "skipping scan (frame '%s', %zu beams): %s (%zu skipped so far)",
@@ -276,6 +306,33 @@ void PlaceClassifierNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   }
   publish(msg->header, estimate);
   recordProcessing(start);
+}
+
+void PlaceClassifierNodelet::objectsCb(const semantic_places::ObjectDetections::ConstPtr& msg)
+{
+  std::vector<CountedDetection> detections;
+  for (const auto& d : msg->detections)
+  {
+    detections.push_back({d.type, d.score});
+  }
+  std::lock_guard<std::mutex> lock(panorama_mutex_);
+  panorama_.addFrame(msg->header.stamp.toSec(), detections);
+}
+
+bool PlaceClassifierNodelet::classifyWithVision(const LaserScan& scan, PlaceEstimate* estimate, std::string* error)
+{
+  std::vector<float> counts;
+  {
+    std::lock_guard<std::mutex> lock(panorama_mutex_);
+    if (!panorama_.ready())
+    {
+      *error = "waiting for a full vision observation on `objects` (" + std::to_string(panorama_.frames()) +
+               " frames so far)";
+      return false;
+    }
+    counts = panorama_.counts();
+  }
+  return classifier_.classify(scan, counts, estimate, error);
 }
 
 void PlaceClassifierNodelet::featuresCb(const semantic_places::LaserFeatures::ConstPtr& msg)

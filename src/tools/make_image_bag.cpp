@@ -95,6 +95,7 @@ int main(int argc, char** argv)
   }
   const std::string out = args.get("out");
   const std::string tmp = out + ".tmp." + std::to_string(::getpid());
+  cv::Size written;
   try
   {
     rosbag::Bag bag(tmp, rosbag::bagmode::Write);
@@ -108,6 +109,7 @@ int main(int argc, char** argv)
             cv::Size(static_cast<int>(width), static_cast<int>(std::lround(img.rows * double(width) / img.cols))), 0, 0,
             cv::INTER_AREA);
       }
+      written = img.size();
       const ros::Time stamp(start + static_cast<double>(i) / rate);
       sensor_msgs::Image msg;
       msg.header.stamp = stamp;
@@ -152,7 +154,7 @@ int main(int argc, char** argv)
     std::cerr << "make_image_bag: " << out << ": cannot rename the temporary bag\n";
     return tools::EXIT_FAILURE_OTHER;
   }
-  std::cout << "make_image_bag: wrote " << images.size() << " frames (" << images.front().cols << " x "
-            << images.front().rows << ") to " << out << std::endl;
+  std::cout << "make_image_bag: wrote " << images.size() << " frames (" << written.width << " x " << written.height
+            << ") to " << out << std::endl;
   return tools::EXIT_OK;
 }

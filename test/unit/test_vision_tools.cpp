@@ -10,15 +10,15 @@
 
 namespace
 {
-struct Run
+struct ToolRun
 {
   int code = -1;
   std::string output;
 };
 
-Run run(const std::string& args)
+ToolRun runTool(const std::string& args)
 {
-  Run r;
+  ToolRun r;
   const std::string cmd = std::string(TOOLS_DIR) + "/" + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr)
@@ -39,7 +39,7 @@ TEST(VisionTools, PrintHelp)
 {
   for (const char* tool : {"vision_experiment", "make_image_bag", "bench_vision"})
   {
-    const Run r = run(std::string(tool) + " --help");
+    const ToolRun r = runTool(std::string(tool) + " --help");
     EXPECT_EQ(r.code, 0) << tool << ": " << r.output;
     EXPECT_NE(r.output.find(tool), std::string::npos) << r.output;
   }
@@ -47,10 +47,10 @@ TEST(VisionTools, PrintHelp)
 
 TEST(VisionTools, VisionExperimentNamesAMissingWorld)
 {
-  const Run r = run("vision_experiment --worlds /nonexistent/w1 --test-worlds /nonexistent/w2");
+  const ToolRun r = runTool("vision_experiment --worlds /nonexistent/w1 --test-worlds /nonexistent/w2");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/w1"), std::string::npos) << r.output;
-  EXPECT_EQ(run("vision_experiment --worlds a --test-worlds b --weak stump").code, 2);
+  EXPECT_EQ(runTool("vision_experiment --worlds a --test-worlds b --weak stump").code, 2);
 }
 
 TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
@@ -60,11 +60,11 @@ TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
   const std::string junk = dir + "/not_an_image.jpg";
   std::ofstream(junk) << "hello";
   const std::string out = dir + "/out.bag";
-  Run r = run("make_image_bag --input " + junk + " --out " + out);
+  ToolRun r = runTool("make_image_bag --input " + junk + " --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(junk), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
-  r = run("make_image_bag --input /nonexistent/v.avi --out " + out);
+  r = runTool("make_image_bag --input /nonexistent/v.avi --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("/nonexistent/v.avi"), std::string::npos) << r.output;
   const std::string messi = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg";
@@ -72,7 +72,7 @@ TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
   {
     GTEST_SKIP() << messi << " missing (Debian package opencv-doc)";
   }
-  r = run("make_image_bag --input " + messi + " " + messi + " --width 274 --out " + out);
+  r = runTool("make_image_bag --input " + messi + " " + messi + " --width 274 --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("wrote 2 frames (274 x 171)"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));

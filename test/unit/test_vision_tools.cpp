@@ -60,6 +60,7 @@ TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
   const std::string junk = dir + "/not_an_image.jpg";
   std::ofstream(junk) << "hello";
   const std::string out = dir + "/out.bag";
+  std::filesystem::remove(out);
   ToolRun r = runTool("make_image_bag --input " + junk + " --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(junk), std::string::npos) << r.output;

@@ -183,8 +183,10 @@ install(TARGETS ${PROJECT_NAME}_vision
 )
 # Tools: the paper's laser vs laser + vision experiment on generated worlds.
 add_executable(vision_experiment src/tools/vision_experiment.cpp)
+target_include_directories(vision_experiment SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(vision_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_vision ${PROJECT_NAME}_core
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
+add_dependencies(vision_experiment ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS vision_experiment
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

@@ -3,6 +3,10 @@
 // training worlds, each with a simulated panoramic vision observation (8 images, object counts per type) drawn in
 // the same world at the same pose; one decision list trained on the laser features only, one on laser + vision
 // counts; both evaluated on scans and panoramas simulated in other worlds; per-class error for both.
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <semantic_places/ObjectDetections.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,6 +25,7 @@
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/place_model.h"
 #include "semantic_places/core/run_simulator.h"
+#include "semantic_places/core/scan_sequence.h"
 #include "semantic_places/core/scan_simulator.h"
 #include "semantic_places/core/training.h"
 #include "tool_common.h"
@@ -123,6 +128,84 @@ bool simulateWorld(const std::string& dir, std::size_t n, uint64_t seed, const S
   return true;
 }
 
+/**
+ * One example per labelled scan of a simulate_run bag (scans and labels from its side-car RUN.scans.jsonl), with
+ * the counts of a PanoramaAccumulator fed with the bag's /camera/objects frames up to the scan's stamp (scans
+ * before the first full observation are left out): the observation a fixed camera gives the PlaceClassifier
+ * nodelet at run time.
+ */
+bool examplesFromRun(const std::string& bag_path, const PanoramaConfig& pc, const LaserFeatureExtractor& extractor,
+                     const ScanPolicy& policy, Examples* out, std::string* error)
+{
+  std::string sidecar = bag_path;
+  if (sidecar.size() > 4 && sidecar.compare(sidecar.size() - 4, 4, ".bag") == 0)
+  {
+    sidecar.resize(sidecar.size() - 4);
+  }
+  sidecar += ".scans.jsonl";
+  ScanSequence seq;
+  if (!readScanSequence(sidecar, &seq, error))
+  {
+    return false;
+  }
+  std::vector<std::pair<double, std::vector<CountedDetection>>> frames;
+  try
+  {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("/camera/objects")))
+    {
+      const auto msg = m.instantiate<semantic_places::ObjectDetections>();
+      if (msg)
+      {
+        std::vector<CountedDetection> d;
+        for (const auto& o : msg->detections)
+        {
+          d.push_back({o.type, o.score});
+        }
+        frames.emplace_back(msg->header.stamp.toSec(), std::move(d));
+      }
+    }
+  }
+  catch (const std::exception& e)
+  {
+    *error = bag_path + ": " + e.what();
+    return false;
+  }
+  if (frames.empty())
+  {
+    *error = bag_path + ": no /camera/objects (record the run with simulate_run --camera)";
+    return false;
+  }
+  PanoramaAccumulator acc(pc);
+  std::size_t next = 0;
+  const std::size_t F = extractor.size();
+  std::vector<float> row(F + pc.types.size());
+  for (const ScanEntry& e : seq.entries)
+  {
+    while (next < frames.size() && frames[next].first <= e.t + 1e-9)
+    {
+      acc.addFrame(frames[next].first, frames[next].second);
+      ++next;
+    }
+    const auto it = std::find(out->laser.class_names.begin(), out->laser.class_names.end(), e.label);
+    if (!acc.ready() || it == out->laser.class_names.end())
+    {
+      continue;
+    }
+    std::string err;
+    if (!extractor.extract(e.scan, policy, row.data(), &err))
+    {
+      continue;
+    }
+    const std::vector<float> counts = acc.counts();
+    std::copy(counts.begin(), counts.end(), row.begin() + static_cast<std::ptrdiff_t>(F));
+    const int label = static_cast<int>(it - out->laser.class_names.begin());
+    out->laser.add(row.data(), label);
+    out->vision.add(row.data(), label);
+  }
+  return true;
+}
+
 ConfusionMatrix evaluate(const DecisionList& list, const Dataset& test)
 {
   ConfusionMatrix m(test.class_names);
@@ -146,8 +229,16 @@ int main(int argc, char** argv)
                  "Rottmann et al. 2005, laser vs laser + vision: trains both decision lists on scans and simulated "
                  "panoramic object counts of generated worlds (generate_world folders) and reports per-class error "
                  "on other worlds.");
-  args.option("worlds", "DIR", "training world folders (generate_world --out)", "", true, true);
-  args.option("test-worlds", "DIR", "test world folders", "", true, true);
+  args.option("worlds", "DIR", "training world folders (generate_world --out): simulated panoramas", "", true);
+  args.option("test-worlds", "DIR", "test world folders", "", true);
+  args.option("runs", "RUN.bag",
+              "instead of --worlds: simulate_run --camera bags (with their .scans.jsonl); counts of /camera/objects "
+              "over --vision-mode",
+              "", true);
+  args.option("test-runs", "RUN.bag", "instead of --test-worlds: test bags", "", true);
+  args.option("vision-mode", "MODE", "for --runs: 'time_window' (fixed camera) or 'images'", "time_window");
+  args.option("window", "S", "for --runs: seconds of the time window", "3");
+  args.flag("balance", "for --runs: train on at most as many examples per class as the rarest class has (seeded)");
   args.option("classes", "a,b", "classes", "corridor,doorway,office,kitchen,lab,meeting");
   args.option("types", "a,b", "object types counted (vision features)",
               "monitor,coffee_machine,sink,microwave,whiteboard,projector,oscilloscope,person");
@@ -193,6 +284,18 @@ int main(int argc, char** argv)
   {
     return bad("--weak must be 'threshold' or 'interval'");
   }
+  const bool from_runs = args.has("runs") || args.has("test-runs");
+  if (from_runs ? (!args.has("runs") || !args.has("test-runs") || args.has("worlds") || args.has("test-worlds"))
+                : (!args.has("worlds") || !args.has("test-worlds")))
+  {
+    return bad("give --worlds and --test-worlds, or --runs and --test-runs");
+  }
+  PanoramaConfig run_pc;
+  run_pc.images = static_cast<int>(images);
+  if (!parsePanoramaMode(args.get("vision-mode"), &run_pc.mode) || !args.getDouble("window", &run_pc.window))
+  {
+    return bad("--vision-mode must be 'time_window' or 'images', --window a number");
+  }
   const std::vector<std::string> classes = tools::splitList(args.get("classes"));
   const std::vector<std::string> types = tools::splitList(args.get("types"));
   if (classes.size() < 2 || types.empty())
@@ -229,11 +332,34 @@ int main(int argc, char** argv)
     }
     return e;
   };
+  std::string err;
   Examples train = fresh();
   Examples test = fresh();
   const auto t0 = std::chrono::steady_clock::now();
-  std::string err;
   uint64_t s = static_cast<uint64_t>(seed);
+  run_pc.types = types;
+  if (from_runs && !run_pc.validate(&err))
+  {
+    return bad(err);
+  }
+  ScanPolicy run_policy;
+  run_policy.max_range = sensor.max_range;
+  for (const auto& bag : args.getAll("runs"))
+  {
+    std::cout << "vision_experiment: training examples from " << bag << std::endl;
+    if (!examplesFromRun(bag, run_pc, extractor, run_policy, &train, &err))
+    {
+      return bad(err);
+    }
+  }
+  for (const auto& bag : args.getAll("test-runs"))
+  {
+    std::cout << "vision_experiment: test examples from " << bag << std::endl;
+    if (!examplesFromRun(bag, run_pc, extractor, run_policy, &test, &err))
+    {
+      return bad(err);
+    }
+  }
   for (const auto& dir : args.getAll("worlds"))
   {
     std::cout << "vision_experiment: simulating " << samples << " training examples in " << dir << std::endl;
@@ -251,6 +377,35 @@ int main(int argc, char** argv)
     {
       return bad(err);
     }
+  }
+  if (args.has("balance"))
+  {
+    // Runs are mostly corridor; keep a seeded random subset of min-class size per class.
+    std::vector<std::vector<std::size_t>> rows(classes.size());
+    for (std::size_t i = 0; i < train.laser.size(); ++i)
+    {
+      rows[static_cast<std::size_t>(train.laser.labels[i])].push_back(i);
+    }
+    std::size_t n_min = train.laser.size();
+    for (const auto& r : rows)
+    {
+      n_min = std::min(n_min, r.size());
+    }
+    std::mt19937_64 rng(static_cast<uint64_t>(seed));
+    Examples balanced = fresh();
+    for (auto& r : rows)
+    {
+      std::shuffle(r.begin(), r.end(), rng);
+      r.resize(n_min);
+      std::sort(r.begin(), r.end());
+      for (const std::size_t i : r)
+      {
+        balanced.laser.add(train.laser.row(i), train.laser.labels[i]);
+        balanced.vision.add(train.vision.row(i), train.vision.labels[i]);
+      }
+    }
+    train = std::move(balanced);
+    std::cout << "vision_experiment: balanced to " << n_min << " training examples per class" << std::endl;
   }
   // The laser-only dataset keeps the vision columns but masks them (all zero), so both lists see the same rows.
   maskFeatures({VISION_FEATURE_PREFIX}, &train.laser);
@@ -334,8 +489,11 @@ int main(int argc, char** argv)
       m.feature_config = extractor.config().toKeyValues();
       m.scanner = scannerToModel(sensor, sampling.robot_radius);
       m.training = {{"worlds", joined(args.getAll("worlds"))},
+                    {"runs", joined(args.getAll("runs"))},
                     {"vision", vision ? "counts" : "masked"},
-                    {"images", std::to_string(images)},
+                    {"vision_mode", from_runs ? panoramaModeName(run_pc.mode) : "images"},
+                    {"vision_images", std::to_string(images)},
+                    {"vision_window", from_runs ? args.get("window") : ""},
                     {"seed", std::to_string(seed)}};
       return savePlaceModel(out_dir + "/" + name, m, &err);
     };

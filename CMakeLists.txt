@@ -244,6 +244,13 @@ if(CATKIN_ENABLE_TESTING)
 --results-filename test_rostest_object_detection.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
 ${PROJECT_SOURCE_DIR}/test/rostest/object_detection.test"
     DEPENDENCIES test_object_detector_ros)
+  # A laser + vision model in the PlaceClassifier node on the shipped bag (scans + /camera/objects), stock hztest.
+  catkin_run_tests_target("rostest" "test_rostest_vision_place_classification.test"
+    "rostest-test_rostest_vision_place_classification.xml"
+    COMMAND "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} \
+--results-filename test_rostest_vision_place_classification.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
+${PROJECT_SOURCE_DIR}/test/rostest/vision_place_classification.test"
+    DEPENDENCIES place_classifier_node)
 endif()
 # [vision end]
 

@@ -244,6 +244,97 @@ endif()
 # =====================================================================================================================
 # Vision: object detectors and panoramic counts (issue 7): ROS-free library, nodelet library, tools, tests.
 # [vision begin]
+# OpenCV's imported module targets (objdetect, dnn, videoio) exist after the find_package(OpenCV) above; check them
+# here rather than calling find_package(OpenCV) again, which would replace OpenCV_LIBS for the other areas.
+foreach(sp_vision_module opencv_objdetect opencv_dnn opencv_videoio)
+  if(NOT TARGET ${sp_vision_module})
+    message(FATAL_ERROR "${PROJECT_NAME}: the vision area needs the OpenCV module ${sp_vision_module} (libopencv-dev)")
+  endif()
+endforeach()
+add_library(${PROJECT_NAME}_vision SHARED
+  src/core/object_detector.cpp
+  src/core/panoramic_counts.cpp
+)
+target_include_directories(${PROJECT_NAME}_vision PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_vision PUBLIC ${PROJECT_NAME}_core opencv_objdetect opencv_dnn opencv_imgproc
+  PRIVATE yaml-cpp)
+set_target_properties(${PROJECT_NAME}_vision PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+install(TARGETS ${PROJECT_NAME}_vision
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# Tools: the paper's laser vs laser + vision experiment on generated worlds.
+add_executable(vision_experiment src/tools/vision_experiment.cpp)
+target_include_directories(vision_experiment SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(vision_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_vision ${PROJECT_NAME}_core
+  nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
+add_dependencies(vision_experiment ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS vision_experiment
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+# The PlaceClassifier nodelet takes vision counts for laser + vision models (PanoramaAccumulator).
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_vision)
+# The ObjectDetector nodelet in its own library (loadable into a camera driver's manager) and its node.
+add_library(${PROJECT_NAME}_vision_nodelets src/nodelets/object_detector_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_vision_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_vision_nodelets ${PROJECT_NAME}_vision ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_vision_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_vision_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(object_detector_node src/nodes/object_detector_node.cpp)
+target_include_directories(object_detector_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(object_detector_node ${catkin_LIBRARIES})
+add_dependencies(object_detector_node ${PROJECT_NAME}_vision_nodelets)
+# make_image_bag: video / image frames -> a bag of sensor_msgs/Image + CameraInfo.
+add_executable(make_image_bag src/tools/make_image_bag.cpp)
+target_include_directories(make_image_bag SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(make_image_bag ${PROJECT_NAME}_tool_common opencv_videoio opencv_imgcodecs opencv_imgproc
+  ${catkin_LIBRARIES})
+install(TARGETS ${PROJECT_NAME}_vision_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# bench_vision: ms per 640x480 image per detector on one core.
+add_executable(bench_vision src/bench/bench_vision.cpp)
+target_link_libraries(bench_vision ${PROJECT_NAME}_vision opencv_videoio opencv_imgcodecs nlohmann_json::nlohmann_json)
+install(TARGETS bench_vision make_image_bag object_detector_node
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  foreach(t test_object_detector test_panoramic_counts test_vision_model)
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} ${PROJECT_NAME}_vision ${PROJECT_NAME}_core opencv_videoio opencv_imgcodecs
+      GTest::gtest_main)
+  endforeach()
+  catkin_add_gtest(test_vision_tools test/unit/test_vision_tools.cpp)
+  target_compile_definitions(test_vision_tools PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  target_link_libraries(test_vision_tools GTest::gtest_main)
+  add_dependencies(test_vision_tools bench_vision make_image_bag vision_experiment)
+  # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag. The rostest is registered as
+  # add_rostest() does (rostest-extras.cmake), because find_package(rostest) belongs to the common testing section
+  # below, after this block.
+  catkin_add_executable_with_gtest(test_object_detector_ros test/ros/test_object_detector.cpp)
+  target_include_directories(test_object_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_object_detector_ros ${catkin_LIBRARIES})
+  target_compile_definitions(test_object_detector_ros PRIVATE
+    MAKE_IMAGE_BAG="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/make_image_bag")
+  add_dependencies(test_object_detector_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_vision_nodelets
+    make_image_bag)
+  catkin_run_tests_target("rostest" "test_rostest_object_detection.test" "rostest-test_rostest_object_detection.xml"
+    COMMAND "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} \
+--results-filename test_rostest_object_detection.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
+${PROJECT_SOURCE_DIR}/test/rostest/object_detection.test"
+    DEPENDENCIES test_object_detector_ros)
+  # A laser + vision model in the PlaceClassifier node on the shipped bag (scans + /camera/objects), stock hztest.
+  catkin_run_tests_target("rostest" "test_rostest_vision_place_classification.test"
+    "rostest-test_rostest_vision_place_classification.xml"
+    COMMAND "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} \
+--results-filename test_rostest_vision_place_classification.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
+${PROJECT_SOURCE_DIR}/test/rostest/vision_place_classification.test"
+    DEPENDENCIES place_classifier_node)
+endif()
 # [vision end]
 
 # =====================================================================================================================

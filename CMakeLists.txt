@@ -151,6 +151,21 @@ endforeach()
 # =====================================================================================================================
 # Semantic particle-filter localization (issue 5): ROS-free MRPT extension library, nodelet library, tools, tests.
 # [localization begin]
+find_package(mrpt-slam REQUIRED)
+find_package(mrpt-maps REQUIRED)
+# ROS-free: MRPT extension (semantic grid map, place observation) and the SemanticLocalizer facade. A shared library
+# so the MRPT map registration (a static initialiser) is never dropped by the linker (mrpt_extension.md, section 7).
+add_library(${PROJECT_NAME}_localization SHARED
+  src/core/semantic_localizer.cpp
+)
+target_include_directories(${PROJECT_NAME}_localization PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_localization PUBLIC ${PROJECT_NAME}_core PRIVATE mrpt::slam mrpt::maps)
+set_target_properties(${PROJECT_NAME}_localization PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+install(TARGETS ${PROJECT_NAME}_localization
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
 # [localization end]
 
 # =====================================================================================================================

@@ -166,6 +166,48 @@ install(TARGETS ${PROJECT_NAME}_localization
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+# -- localization nodelet (loc-ros)
+# semantic_places/SemanticLocalization (amcl-compatible ROS interface over the SemanticLocalizer facade) in its own
+# nodelet library, so a manager that loads only the classifier never loads MRPT; and the node of the same class.
+add_library(${PROJECT_NAME}_localization_nodelets
+  src/nodelets/semantic_localization_nodelet.cpp
+)
+target_include_directories(${PROJECT_NAME}_localization_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_localization ${PROJECT_NAME}_core
+  ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_localization_nodelets ${catkin_EXPORTED_TARGETS}
+  ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_localization_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(semantic_localization_node src/nodes/semantic_localization_node.cpp)
+target_include_directories(semantic_localization_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(semantic_localization_node ${catkin_LIBRARIES})
+add_dependencies(semantic_localization_node ${PROJECT_NAME}_localization_nodelets)
+install(TARGETS ${PROJECT_NAME}_localization_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS semantic_localization_node
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  # The package's own testing section below finds rostest again (a harmless duplicate; catkin_lint would flag it).
+  #catkin_lint: ignore duplicate_find
+  find_package(rostest REQUIRED)
+  # Classifier + localizer on the shipped bag test/data/sim_run.bag in its building (test/data/sim_world: written by
+  # `generate_world --seed 1`, the world of dev/make_test_data.sh): tracking from the initial pose, and global
+  # localization after the global_localization service call; both check the final map -> base_link against the
+  # bag's ground truth. The tester is one gtest node with parameters.
+  add_rostest_gtest(test_localization test/rostest/localization_tracking.test test/ros/test_localization.cpp)
+  target_include_directories(test_localization SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_localization ${catkin_LIBRARIES})
+  add_dependencies(test_localization ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_localization_nodelets
+    ${PROJECT_NAME}_nodelets)
+  add_rostest(test/rostest/localization_global.test DEPENDENCIES test_localization)
+  # rviz with rviz/localization.rviz under Xvfb: the particle cloud is on the screenshot.
+  add_rostest(test/rostest/rviz_localization.test DEPENDENCIES ${PROJECT_NAME}_localization_nodelets
+    ${PROJECT_NAME}_nodelets)
+endif()
 # [localization end]
 
 # =====================================================================================================================

@@ -16,6 +16,16 @@
     </class>
   </library>
   <!-- [localization plugins] -->
+  <library path="lib/libsemantic_places_localization_nodelets">
+    <class name="semantic_places/SemanticLocalization" type="semantic_places::SemanticLocalizationNodelet"
+           base_class_type="nodelet::Nodelet">
+      <description>
+        amcl-compatible Monte-Carlo localization (MRPT) with the semantic observation model of Rottmann et al. 2005
+        (Eq. 5): `scan`, `place` (semantic_places/PlaceClassification), `initialpose`, `map` or ~map_file in;
+        `amcl_pose`, `particlecloud`, tf map -> odom, services `global_localization`, `request_nomotion_update`.
+      </description>
+    </class>
+  </library>
   <!-- [doors plugins] -->
   <!-- [vision plugins] -->
   <!-- [fusion plugins] -->

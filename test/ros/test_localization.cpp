@@ -1,0 +1,276 @@
+// rostest node for the SemanticLocalization nodelet on a played simulated bag: the final map -> base_link of tf
+// (the nodelet's map -> odom composed with the bag's odom -> base_link) and the final amcl_pose lie within
+// ~max_error_xy / ~max_error_yaw of the bag's /ground_truth/pose (frame map) at the same stamp.
+//
+// ~global true: calls /global_localization first (particles uniform over the free space, checked on
+// /particlecloud) and then expects convergence by the end of the bag. ~nomotion true: also calls
+// /request_nomotion_update once and expects a new amcl_pose soon after. The per-step update time reported on
+// /diagnostics is printed (and bounded by ~max_mean_update_ms).
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_srvs/Empty.h>
+#include <tf2/exceptions.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace
+{
+struct Pose
+{
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+};
+
+double yawOf(const geometry_msgs::Quaternion& q)
+{
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+class Collector
+{
+public:
+  void truth(const geometry_msgs::PoseStamped::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    truth_[msg->header.stamp.toSec()] = Pose{msg->pose.position.x, msg->pose.position.y, yawOf(msg->pose.orientation)};
+    last_truth_wall_ = ros::WallTime::now();
+  }
+  void pose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_pose_ = msg;
+    ++poses_;
+  }
+  void cloud(const geometry_msgs::PoseArray::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    clouds_.push_back(msg);
+  }
+  void diagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& status : msg->status)
+    {
+      if (status.name.find("localization") == std::string::npos)
+      {
+        continue;
+      }
+      for (const auto& kv : status.values)
+      {
+        values_[kv.key] = kv.value;
+        if (kv.key == "max update time (ms)")
+        {
+          max_update_ms_ = std::max(max_update_ms_, std::stod(kv.value));
+        }
+      }
+      summary_ = status.message;
+    }
+  }
+  /// Ground truth nearest to t (s); false when none within 0.05 s.
+  bool truthAt(double t, Pose* out)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = truth_.lower_bound(t);
+    double best = 1e9;
+    for (auto c : {it, it == truth_.begin() ? it : std::prev(it)})
+    {
+      if (c != truth_.end() && std::abs(c->first - t) < best)
+      {
+        best = std::abs(c->first - t);
+        *out = c->second;
+      }
+    }
+    return best <= 0.05;
+  }
+
+  std::mutex mutex_;
+  std::map<double, Pose> truth_;
+  ros::WallTime last_truth_wall_;
+  geometry_msgs::PoseWithCovarianceStamped::ConstPtr last_pose_;
+  std::size_t poses_ = 0;
+  std::vector<geometry_msgs::PoseArray::ConstPtr> clouds_;
+  std::map<std::string, std::string> values_;
+  std::string summary_;
+  double max_update_ms_ = 0.0;
+};
+
+double spread(const geometry_msgs::PoseArray& cloud)
+{
+  double mx = 0.0;
+  double my = 0.0;
+  for (const auto& p : cloud.poses)
+  {
+    mx += p.position.x;
+    my += p.position.y;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, cloud.poses.size()));
+  mx /= n;
+  my /= n;
+  double v = 0.0;
+  for (const auto& p : cloud.poses)
+  {
+    v += (p.position.x - mx) * (p.position.x - mx) + (p.position.y - my) * (p.position.y - my);
+  }
+  return std::sqrt(v / n);
+}
+
+void expectClose(const char* what, const Pose& estimate, const Pose& truth, double max_xy, double max_yaw)
+{
+  const double exy = std::hypot(estimate.x - truth.x, estimate.y - truth.y);
+  const double eyaw = std::abs(std::remainder(estimate.yaw - truth.yaw, 2.0 * M_PI));
+  std::printf("%s: estimate (%.3f, %.3f, %.3f), truth (%.3f, %.3f, %.3f): error %.3f m, %.2f deg\n", what, estimate.x,
+              estimate.y, estimate.yaw, truth.x, truth.y, truth.yaw, exy, eyaw * 180.0 / M_PI);
+  EXPECT_LE(exy, max_xy) << what;
+  EXPECT_LE(eyaw, max_yaw) << what;
+}
+
+TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
+{
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  const bool global = pnh.param("global", false);
+  const bool nomotion = pnh.param("nomotion", false);
+  const double max_xy = pnh.param("max_error_xy", 0.3);
+  const double max_yaw = pnh.param("max_error_yaw", 0.15);
+  const double timeout = pnh.param("timeout", 55.0);
+  const double max_mean_update_ms = pnh.param("max_mean_update_ms", 100.0);
+
+  Collector c;
+  tf2_ros::Buffer buffer(ros::Duration(30.0));
+  tf2_ros::TransformListener listener(buffer);
+  ros::Subscriber s1 = nh.subscribe("/ground_truth/pose", 1000, &Collector::truth, &c);
+  ros::Subscriber s2 = nh.subscribe("/amcl_pose", 10, &Collector::pose, &c);
+  ros::Subscriber s3 = nh.subscribe("/particlecloud", 10, &Collector::cloud, &c);
+  ros::Subscriber s4 = nh.subscribe("/diagnostics", 10, &Collector::diagnostics, &c);
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+
+  // amcl_pose is latched and published from the start.
+  const ros::WallTime start = ros::WallTime::now();
+  while (ros::ok() && (ros::WallTime::now() - start).toSec() < 20.0)
+  {
+    std::lock_guard<std::mutex> lock(c.mutex_);
+    if (c.poses_ > 0)
+    {
+      break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_GT(c.poses_, 0u) << "no latched /amcl_pose within 20 s";
+  EXPECT_EQ(c.last_pose_->header.frame_id, "map");
+
+  if (global)
+  {
+    ASSERT_TRUE(ros::service::waitForService("/global_localization", ros::Duration(10.0)));
+    std::size_t clouds_before = 0;
+    {
+      std::lock_guard<std::mutex> lock(c.mutex_);
+      clouds_before = c.clouds_.size();
+    }
+    std_srvs::Empty srv;
+    ASSERT_TRUE(ros::service::call("/global_localization", srv));
+    // The cloud right after the call covers the building (metres of spread), not the initial pose.
+    const ros::WallTime t0 = ros::WallTime::now();
+    double s = 0.0;
+    while ((ros::WallTime::now() - t0).toSec() < 5.0)
+    {
+      {
+        std::lock_guard<std::mutex> lock(c.mutex_);
+        if (c.clouds_.size() > clouds_before)
+        {
+          s = spread(*c.clouds_[clouds_before]);
+          break;
+        }
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    std::printf("particle spread after global_localization: %.2f m\n", s);
+    EXPECT_GT(s, 3.0) << "global_localization did not spread the particles";
+  }
+
+  bool nomotion_checked = false;
+  // Play until the bag ends: no new ground truth for 3 s of wall time after it started.
+  while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout)
+  {
+    ros::WallDuration(0.1).sleep();
+    std::lock_guard<std::mutex> lock(c.mutex_);
+    if (nomotion && !nomotion_checked && c.truth_.size() > 200)
+    {
+      nomotion_checked = true;
+      const std::size_t before = c.poses_;
+      std_srvs::Empty srv;
+      c.mutex_.unlock();
+      EXPECT_TRUE(ros::service::call("/request_nomotion_update", srv));
+      ros::WallDuration(1.0).sleep();
+      c.mutex_.lock();
+      EXPECT_GT(c.poses_, before) << "no amcl_pose within 1 s of request_nomotion_update";
+    }
+    if (!c.truth_.empty() && (ros::WallTime::now() - c.last_truth_wall_).toSec() > 3.0)
+    {
+      break;
+    }
+  }
+  ASSERT_FALSE(c.truth_.empty()) << "no /ground_truth/pose: is the bag playing?";
+  EXPECT_LT((ros::WallTime::now() - start).toSec(), timeout) << "the bag did not end within ~timeout";
+  if (nomotion)
+  {
+    EXPECT_TRUE(nomotion_checked);
+  }
+
+  // tf: map -> base_link at the latest common time, against the ground truth then.
+  geometry_msgs::TransformStamped t;
+  ASSERT_NO_THROW(t = buffer.lookupTransform("map", "base_link", ros::Time(0)));
+  Pose truth;
+  ASSERT_TRUE(c.truthAt(t.header.stamp.toSec(), &truth)) << "no ground truth near " << t.header.stamp;
+  expectClose("tf map -> base_link",
+              Pose{t.transform.translation.x, t.transform.translation.y, yawOf(t.transform.rotation)}, truth, max_xy,
+              max_yaw);
+
+  geometry_msgs::PoseWithCovarianceStamped::ConstPtr last;
+  {
+    std::lock_guard<std::mutex> lock(c.mutex_);
+    last = c.last_pose_;
+  }
+  ASSERT_TRUE(c.truthAt(last->header.stamp.toSec(), &truth));
+  expectClose("amcl_pose",
+              Pose{last->pose.pose.position.x, last->pose.pose.position.y, yawOf(last->pose.pose.orientation)}, truth,
+              max_xy, max_yaw);
+  for (std::size_t i : {0u, 7u, 35u})
+  {
+    EXPECT_TRUE(std::isfinite(last->pose.covariance[i]) && last->pose.covariance[i] >= 0.0) << "covariance " << i;
+  }
+
+  std::lock_guard<std::mutex> lock(c.mutex_);
+  ASSERT_FALSE(c.values_.empty()) << "no localization diagnostics";
+  std::printf("diagnostics: %s; steps %s; update time median %s ms, p90 %s ms, max %.2f ms; particles %s\n",
+              c.summary_.c_str(), c.values_["filter steps (total)"].c_str(),
+              c.values_["median update time, all steps (ms)"].c_str(),
+              c.values_["p90 update time, all steps (ms)"].c_str(), c.max_update_ms_, c.values_["particles"].c_str());
+  EXPECT_GT(std::stod(c.values_["filter steps (total)"]), 10.0);
+  EXPECT_LE(std::stod(c.values_["median update time, all steps (ms)"]), max_mean_update_ms);
+  EXPECT_EQ(c.summary_, "converged");
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_localization");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}

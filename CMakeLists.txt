@@ -156,16 +156,24 @@ find_package(mrpt-maps REQUIRED)
 # ROS-free: MRPT extension (semantic grid map, place observation) and the SemanticLocalizer facade. A shared library
 # so the MRPT map registration (a static initialiser) is never dropped by the linker (mrpt_extension.md, section 7).
 add_library(${PROJECT_NAME}_localization SHARED
+  src/core/observation_place_class.cpp
+  src/core/semantic_grid_map.cpp
   src/core/semantic_localizer.cpp
 )
 target_include_directories(${PROJECT_NAME}_localization PUBLIC include)
-target_link_libraries(${PROJECT_NAME}_localization PUBLIC ${PROJECT_NAME}_core PRIVATE mrpt::slam mrpt::maps)
+# MRPT types appear in the public MRPT-extension headers (semantic_grid_map.h), so MRPT is linked PUBLIC.
+target_link_libraries(${PROJECT_NAME}_localization PUBLIC ${PROJECT_NAME}_core mrpt::slam mrpt::maps)
 set_target_properties(${PROJECT_NAME}_localization PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 install(TARGETS ${PROJECT_NAME}_localization
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+if(CATKIN_ENABLE_TESTING)
+  find_package(GTest REQUIRED)
+  catkin_add_gtest(test_semantic_localization test/unit/test_semantic_localization.cpp)
+  target_link_libraries(test_semantic_localization ${PROJECT_NAME}_localization GTest::gtest_main)
+endif()
 # [localization end]
 
 # =====================================================================================================================

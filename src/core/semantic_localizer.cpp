@@ -1,14 +1,40 @@
-// Stub of the facade (the implementation follows in the next commits).
 #include "semantic_places/core/semantic_localizer.h"
 
+#include <mrpt/bayes/CParticleFilter.h>
+#include <mrpt/maps/CMultiMetricMap.h>
+#include <mrpt/maps/COccupancyGridMap2D.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/poses/CPose2D.h>
+#include <mrpt/random/RandomGenerators.h>
+#include <mrpt/slam/CMonteCarloLocalization2D.h>
+
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <set>
 
 #include "semantic_places/core/hmm_filter.h"
 #include "semantic_places/core/labelled_map.h"
+#include "semantic_places/core/observation_place_class.h"
+#include "semantic_places/core/semantic_grid_map.h"
 
 namespace semantic_places
 {
+namespace
+{
+constexpr double PI = 3.14159265358979323846;
+
+double wrapAngle(double a)
+{
+  return std::atan2(std::sin(a), std::cos(a));
+}
+}  // namespace
+
 std::string toString(LocalizationMode mode)
 {
   switch (mode)
@@ -37,6 +63,8 @@ bool parseLocalizationMode(const std::string& name, LocalizationMode* mode)
   return false;
 }
 
+// ------------------------------------------------------------------------------------------------------------------
+
 PlaceObservationModel PlaceObservationModel::fromHmm(const HmmModel& hmm)
 {
   PlaceObservationModel m;
@@ -58,99 +86,527 @@ PlaceObservationModel PlaceObservationModel::symmetric(const std::vector<std::st
 
 bool PlaceObservationModel::validate(std::string* error) const
 {
-  (void)error;
-  return false;
+  auto fail = [&](const std::string& e)
+  {
+    if (error)
+      *error = e;
+    return false;
+  };
+  const std::size_t k = classes.size();
+  if (k < 2)
+    return fail("observation model: needs at least 2 classes, has " + std::to_string(k));
+  if (k > 254)
+    return fail("observation model: at most 254 classes");
+  std::set<std::string> names;
+  for (const auto& c : classes)
+    if (c.empty() || !names.insert(c).second)
+      return fail("observation model: empty or duplicate class name '" + c + "'");
+  if (confusion.size() != k * k)
+    return fail("observation model: confusion has " + std::to_string(confusion.size()) + " entries, expected " +
+                std::to_string(k * k));
+  for (std::size_t i = 0; i < k; ++i)
+  {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      const double v = confusion[i * k + j];
+      if (!std::isfinite(v) || v < 0.0 || v > 1.0)
+        return fail("observation model: confusion entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                    ") is not in [0, 1]");
+      sum += v;
+    }
+    if (std::abs(sum - 1.0) > 1e-6)
+      return fail("observation model: confusion row " + std::to_string(i) + " sums to " + std::to_string(sum) +
+                  ", not 1");
+  }
+  return true;
 }
 
 bool PlaceObservation::valid(std::size_t k) const
 {
-  return probabilities.empty() ? (label >= 0 && static_cast<std::size_t>(label) < k) : probabilities.size() == k;
+  if (!probabilities.empty())
+  {
+    if (probabilities.size() != k)
+      return false;
+    double sum = 0.0;
+    for (double p : probabilities)
+    {
+      if (!std::isfinite(p) || p < 0.0)
+        return false;
+      sum += p;
+    }
+    return sum > 0.0;
+  }
+  return label >= 0 && static_cast<std::size_t>(label) < k;
 }
 
 bool SemanticLocalizerConfig::validate(std::string* error) const
 {
-  (void)error;
+  auto fail = [&](const std::string& field, const std::string& problem)
+  {
+    if (error)
+      *error = field + ": " + problem;
+    return false;
+  };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (particles < 1)
+    return fail("particles", "must be >= 1");
+  if (kld_adaptive && (min_particles < 1 || max_particles < min_particles))
+    return fail("min_particles/max_particles", "need 1 <= min_particles <= max_particles");
+  if (!positive(kld_bin_xy))
+    return fail("kld_bin_xy", "must be > 0");
+  if (!positive(kld_bin_phi))
+    return fail("kld_bin_phi", "must be > 0");
+  if (!positive(kld_err) || kld_err >= 1.0)
+    return fail("kld_err", "must be in (0, 1)");
+  if (!positive(kld_delta) || kld_delta >= 1.0)
+    return fail("kld_delta", "must be in (0, 1)");
+  if (!non_negative(resample_ess) || resample_ess > 1.0)
+    return fail("resample_ess", "must be in [0, 1]");
+  const double alphas[] = {
+      odom_alpha1, odom_alpha2, odom_alpha3, odom_alpha4, odom_additional_std_xy, odom_additional_std_phi};
+  const char* alpha_names[] = {
+      "odom_alpha1", "odom_alpha2", "odom_alpha3", "odom_alpha4", "odom_additional_std_xy", "odom_additional_std_phi"};
+  for (int i = 0; i < 6; ++i)
+    if (!non_negative(alphas[i]))
+      return fail(alpha_names[i], "must be finite and >= 0");
+  if (!positive(laser_sigma_hit))
+    return fail("laser_sigma_hit", "must be > 0");
+  if (!non_negative(laser_z_hit) || !non_negative(laser_z_random) || laser_z_hit + laser_z_random <= 0.0)
+    return fail("laser_z_hit/laser_z_random", "must be >= 0 with a positive sum");
+  if (!positive(laser_max_range))
+    return fail("laser_max_range", "must be > 0");
+  if (!positive(laser_max_corr_dist))
+    return fail("laser_max_corr_dist", "must be > 0");
+  if (laser_decimation < 1)
+    return fail("laser_decimation", "must be >= 1");
+  if (!positive(semantic_alpha) || semantic_alpha > 1.0)
+    return fail("semantic_alpha", "must be in (0, 1]");
+  if (!non_negative(semantic_epsilon) || semantic_epsilon >= 1.0)
+    return fail("semantic_epsilon", "must be in [0, 1)");
+  if (!positive(occupancy_prior_floor) || occupancy_prior_floor > 1.0)
+    return fail("occupancy_prior_floor", "must be in (0, 1]");
+  if (!non_negative(update_min_d))
+    return fail("update_min_d", "must be >= 0");
+  if (!non_negative(update_min_a))
+    return fail("update_min_a", "must be >= 0");
+  if (!positive(free_threshold) || free_threshold > 1.0)
+    return fail("free_threshold", "must be in (0, 1]");
+  if (!positive(converged_std_xy))
+    return fail("converged_std_xy", "must be > 0");
+  if (!positive(converged_std_theta))
+    return fail("converged_std_theta", "must be > 0");
   return true;
 }
+
+// ------------------------------------------------------------------------------------------------------------------
 
 struct SemanticLocalizer::Impl
 {
   SemanticLocalizerConfig config;
   PlaceObservationModel model;
+  bool initialized = false;
+  mrpt::maps::CMultiMetricMap::Ptr maps;
+  mrpt::maps::COccupancyGridMap2D::Ptr grid;
+  CSemanticGridMap2D::Ptr semantic;
+  mrpt::slam::CMonteCarloLocalization2D pdf;
+  mrpt::bayes::CParticleFilter pf;
+  mrpt::poses::CPose2D accumulated;  ///< odometry since the last filter step
+  double last_stamp = std::numeric_limits<double>::quiet_NaN();
+  std::size_t updates = 0;
+  std::mt19937_64 rng;
+
+  bool build(const OccupancyClassGrid& g, const PlaceObservationModel& m, const SemanticLocalizerConfig& c,
+             std::string* error, const std::map<std::string, std::string>& class_map);
+  void configure();
 };
+
+bool SemanticLocalizer::Impl::build(const OccupancyClassGrid& g, const PlaceObservationModel& m,
+                                    const SemanticLocalizerConfig& c, std::string* error,
+                                    const std::map<std::string, std::string>& class_map)
+{
+  if (!c.validate(error) || !m.validate(error))
+    return false;
+  const std::size_t n =
+      static_cast<std::size_t>(std::max(0, g.width)) * static_cast<std::size_t>(std::max(0, g.height));
+  if (g.width <= 0 || g.height <= 0 || g.occupancy.size() != n)
+  {
+    if (error)
+      *error = "map: empty, or occupancy size does not match width * height";
+    return false;
+  }
+  if (!g.class_ids.empty() && g.class_ids.size() != n)
+  {
+    if (error)
+      *error = "map: class_ids size does not match width * height";
+    return false;
+  }
+  if (!(std::isfinite(g.resolution) && g.resolution > 0.0) || !std::isfinite(g.origin_x) || !std::isfinite(g.origin_y))
+  {
+    if (error)
+      *error = "map: resolution must be > 0 and the origin finite";
+    return false;
+  }
+  config = c;
+  model = m;
+  // Class id -> class index in the observation model (through the renaming), or unlabelled.
+  std::vector<uint8_t> class_of_id(256, SEMANTIC_CELL_UNLABELLED);
+  for (const auto& [id, name] : g.classes)
+  {
+    if (id <= 0 || id > 255)
+      continue;
+    auto r = class_map.find(name);
+    const std::string& target = r == class_map.end() ? name : r->second;
+    auto it = std::find(model.classes.begin(), model.classes.end(), target);
+    if (it != model.classes.end())
+      class_of_id[static_cast<std::size_t>(id)] = static_cast<uint8_t>(it - model.classes.begin());
+  }
+  const double x_max = g.origin_x + g.width * g.resolution;
+  const double y_max = g.origin_y + g.height * g.resolution;
+  grid = std::make_shared<mrpt::maps::COccupancyGridMap2D>();
+  grid->setSize(static_cast<float>(g.origin_x), static_cast<float>(x_max), static_cast<float>(g.origin_y),
+                static_cast<float>(y_max), static_cast<float>(g.resolution), 0.5f);
+  semantic =
+      std::make_shared<CSemanticGridMap2D>(g.origin_x, x_max, g.origin_y, y_max, g.resolution, model.classes.size());
+  const int gx = static_cast<int>(grid->getSizeX());
+  const int gy = static_cast<int>(grid->getSizeY());
+  for (int cy = 0; cy < g.height; ++cy)
+    for (int cx = 0; cx < g.width; ++cx)
+    {
+      const std::size_t i = static_cast<std::size_t>(cy) * g.width + cx;
+      const int8_t o = g.occupancy[i];
+      // ROS occupancy i in [0, 100] -> P(free) = 1 - i / 100; -1 unknown -> 0.5 (mrpt_extension.md, section 5).
+      const float p_free = o < 0 ? 0.5f : 1.0f - std::min<int>(o, 100) / 100.0f;
+      if (cx < gx && cy < gy)
+        grid->setCell(cx, cy, p_free);
+      semantic->setCellFree(cx, cy, p_free);
+      if (!g.class_ids.empty())
+        semantic->setCellClass(cx, cy, class_of_id[g.class_ids[i]]);
+    }
+  semantic->likelihoodOptions.epsilon = config.semantic_epsilon;
+  semantic->likelihoodOptions.alpha = config.semantic_alpha;
+  semantic->likelihoodOptions.occupancy_prior = config.occupancy_prior;
+  semantic->likelihoodOptions.occupancy_prior_floor = config.occupancy_prior_floor;
+  semantic->likelihoodOptions.confusion = model.confusion;
+
+  auto& lo = grid->likelihoodOptions;
+  lo.likelihoodMethod = mrpt::maps::COccupancyGridMap2D::lmLikelihoodField_Thrun;
+  lo.LF_stdHit = static_cast<float>(config.laser_sigma_hit);
+  lo.LF_zHit = static_cast<float>(config.laser_z_hit);
+  lo.LF_zRandom = static_cast<float>(config.laser_z_random);
+  lo.LF_maxRange = static_cast<float>(config.laser_max_range);
+  lo.LF_maxCorrsDistance = static_cast<float>(config.laser_max_corr_dist);
+  lo.LF_decimation = static_cast<uint32_t>(config.laser_decimation);
+  lo.enableLikelihoodCache = true;
+
+  maps = std::make_shared<mrpt::maps::CMultiMetricMap>();
+  maps->maps.push_back(grid);
+  maps->maps.push_back(semantic);
+  configure();
+  initialized = true;
+  return true;
+}
+
+void SemanticLocalizer::Impl::configure()
+{
+  rng.seed(config.seed);
+  mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(config.seed & 0xffffffffu));
+  pdf.options.metricMap = maps;
+  auto& kld = pdf.options.KLD_params;
+  kld.KLD_binSize_XY = config.kld_bin_xy;
+  kld.KLD_binSize_PHI = config.kld_bin_phi;  // radians in the struct (the INI key KLD_binSize_PHI is in degrees)
+  kld.KLD_delta = config.kld_delta;
+  kld.KLD_epsilon = config.kld_err;
+  kld.KLD_minSampleSize = static_cast<unsigned int>(config.min_particles);
+  kld.KLD_maxSampleSize = static_cast<unsigned int>(config.max_particles);
+  auto& o = pf.m_options;
+  o.PF_algorithm = mrpt::bayes::CParticleFilter::pfStandardProposal;
+  o.resamplingMethod = mrpt::bayes::CParticleFilter::prSystematic;
+  o.adaptiveSampleSize = config.kld_adaptive;
+  o.BETA = config.resample_ess;
+  o.sampleSize = 1;
+  o.powFactor = 1.0;
+  // The semantic floor bounds one update's dynamic range; MRPT's default (15) also suits the laser model.
+  o.max_loglikelihood_dyn_range = 15.0;
+  pf.setVerbosityLevel(mrpt::system::LVL_ERROR);
+}
 
 SemanticLocalizer::SemanticLocalizer() : impl_(new Impl)
 {
 }
 SemanticLocalizer::~SemanticLocalizer() = default;
 
-bool SemanticLocalizer::init(const LabelledMap&, const PlaceObservationModel&, const SemanticLocalizerConfig&,
-                             std::string* error, const std::map<std::string, std::string>&)
+bool SemanticLocalizer::init(const LabelledMap& map, const PlaceObservationModel& model,
+                             const SemanticLocalizerConfig& config, std::string* error,
+                             const std::map<std::string, std::string>& class_map)
 {
-  if (error)
-    *error = "not implemented yet";
-  return false;
+  if (map.empty())
+  {
+    if (error)
+      *error = "map: the labelled map is empty";
+    return false;
+  }
+  if (std::abs(map.originYaw()) > 1e-9)
+  {
+    if (error)
+      *error = "map: rotated origins (yaw != 0) are not supported";
+    return false;
+  }
+  OccupancyClassGrid g;
+  g.width = map.width();
+  g.height = map.height();
+  g.resolution = map.resolution();
+  g.origin_x = map.originX();
+  g.origin_y = map.originY();
+  g.classes = map.classes();
+  const std::size_t n = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
+  g.occupancy.resize(n);
+  g.class_ids.resize(n);
+  for (int row = 0; row < g.height; ++row)
+    for (int col = 0; col < g.width; ++col)
+    {
+      const std::size_t i = static_cast<std::size_t>(g.height - 1 - row) * g.width + col;
+      const CellState s = map.state(col, row);
+      g.occupancy[i] = s == CellState::FREE ? 0 : (s == CellState::OCCUPIED ? 100 : -1);
+      g.class_ids[i] = static_cast<uint8_t>(map.classId(col, row));
+    }
+  return impl_->build(g, model, config, error, class_map);
 }
-bool SemanticLocalizer::init(const OccupancyClassGrid&, const PlaceObservationModel&, const SemanticLocalizerConfig&,
-                             std::string* error, const std::map<std::string, std::string>&)
+
+bool SemanticLocalizer::init(const OccupancyClassGrid& grid, const PlaceObservationModel& model,
+                             const SemanticLocalizerConfig& config, std::string* error,
+                             const std::map<std::string, std::string>& class_map)
 {
-  if (error)
-    *error = "not implemented yet";
-  return false;
+  return impl_->build(grid, model, config, error, class_map);
 }
+
 bool SemanticLocalizer::initialized() const
 {
-  return false;
+  return impl_->initialized;
 }
+
 void SemanticLocalizer::resetUniformFreeSpace()
 {
+  if (!impl_->initialized)
+    return;
+  impl_->configure();
+  impl_->pdf.resetUniformFreeSpace(impl_->grid.get(), impl_->config.free_threshold,
+                                   static_cast<int>(impl_->config.particles));
+  impl_->accumulated = mrpt::poses::CPose2D();
+  impl_->updates = 0;
 }
-void SemanticLocalizer::resetGaussian(const Pose2D&, const std::array<double, 9>&)
+
+void SemanticLocalizer::resetGaussian(const Pose2D& mean, const std::array<double, 9>& cov)
 {
+  if (!impl_->initialized)
+    return;
+  impl_->configure();
+  // Cholesky of the 3x3 covariance (non-positive pivots treated as zero variance).
+  double l[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= i; ++j)
+    {
+      double s = cov[static_cast<std::size_t>(i * 3 + j)];
+      for (int k = 0; k < j; ++k)
+        s -= l[i][k] * l[j][k];
+      if (i == j)
+        l[i][i] = (std::isfinite(s) && s > 0.0) ? std::sqrt(s) : 0.0;
+      else
+        l[i][j] = l[j][j] > 0.0 && std::isfinite(s) ? s / l[j][j] : 0.0;
+    }
+  auto& parts = impl_->pdf.m_particles;
+  parts.resize(impl_->config.particles);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (auto& p : parts)
+  {
+    const double z[3] = {n01(impl_->rng), n01(impl_->rng), n01(impl_->rng)};
+    p.d.x = mean.x + l[0][0] * z[0];
+    p.d.y = mean.y + l[1][0] * z[0] + l[1][1] * z[1];
+    p.d.phi = wrapAngle(mean.theta + l[2][0] * z[0] + l[2][1] * z[1] + l[2][2] * z[2]);
+    p.log_w = 0.0;
+  }
+  impl_->accumulated = mrpt::poses::CPose2D();
+  impl_->updates = 0;
 }
-LocalizerUpdate SemanticLocalizer::update(const Pose2D&, const LaserScan*, const Pose2D&, const PlaceObservation*,
-                                          double, bool)
+
+LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, const LaserScan* scan,
+                                          const Pose2D& laser_pose, const PlaceObservation* place, double stamp,
+                                          bool force)
 {
-  return {};
+  LocalizerUpdate result;
+  Impl& s = *impl_;
+  if (!s.initialized || s.pdf.m_particles.empty())
+    return result;
+  if (std::isfinite(odometry_increment.x) && std::isfinite(odometry_increment.y) &&
+      std::isfinite(odometry_increment.theta))
+    s.accumulated =
+        s.accumulated + mrpt::poses::CPose2D(odometry_increment.x, odometry_increment.y, odometry_increment.theta);
+  const double d = std::hypot(s.accumulated.x(), s.accumulated.y());
+  const double a = std::abs(wrapAngle(s.accumulated.phi()));
+  if (!force && d < s.config.update_min_d && a < s.config.update_min_a)
+    return result;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  // Prediction: MRPT's Thrun (probabilistic robotics) odometry model.
+  mrpt::obs::CActionRobotMovement2D::TMotionModelOptions mm;
+  mm.modelSelection = mrpt::obs::CActionRobotMovement2D::mmThrun;
+  mm.thrunModel.alfa1_rot_rot = static_cast<float>(s.config.odom_alpha1);
+  mm.thrunModel.alfa2_rot_trans = static_cast<float>(s.config.odom_alpha2);
+  mm.thrunModel.alfa3_trans_trans = static_cast<float>(s.config.odom_alpha3);
+  mm.thrunModel.alfa4_trans_rot = static_cast<float>(s.config.odom_alpha4);
+  mm.thrunModel.additional_std_XY = static_cast<float>(s.config.odom_additional_std_xy);
+  mm.thrunModel.additional_std_phi = static_cast<float>(s.config.odom_additional_std_phi);
+  mrpt::obs::CActionRobotMovement2D move;
+  move.computeFromOdometry(s.accumulated, mm);
+  mrpt::obs::CActionCollection actions;
+  actions.insert(move);
+
+  // Update: the sensory frame holds what the mode uses. Eq. 5 adds p(x_t | m) once per update through the one
+  // CObservationPlaceClass of the frame (an observation without class information where none is given).
+  mrpt::obs::CSensoryFrame sf;
+  const LocalizationMode mode = s.config.mode;
+  const bool use_laser = mode == LocalizationMode::LASER || mode == LocalizationMode::SEMANTIC_LASER;
+  const bool use_place = mode == LocalizationMode::SEMANTIC || mode == LocalizationMode::SEMANTIC_LASER;
+  if (use_laser && scan && scan->size() >= 2 && std::isfinite(scan->angle_increment) && scan->angle_increment != 0.0)
+  {
+    auto obs = std::make_shared<mrpt::obs::CObservation2DRangeScan>();
+    const std::size_t m = scan->size();
+    const bool reversed = scan->angle_increment < 0.0;
+    const double inc = std::abs(scan->angle_increment);
+    const double first = reversed ? scan->angle(m - 1) : scan->angle_min;
+    obs->resizeScan(m);
+    // MRPT beam i is at -aperture/2 + i * aperture / (m - 1): aperture = (m - 1) * increment, and the sensor yaw is
+    // turned so that beam 0 points at the scan's first angle.
+    obs->aperture = static_cast<float>(inc * static_cast<double>(m - 1));
+    obs->rightToLeft = true;
+    obs->maxRange = static_cast<float>(std::isfinite(scan->range_max) ? scan->range_max : s.config.laser_max_range);
+    for (std::size_t i = 0; i < m; ++i)
+    {
+      const float r = scan->ranges[reversed ? m - 1 - i : i];
+      const bool ok = std::isfinite(r) && r >= scan->range_min && r < scan->range_max && r > 0.0f;
+      obs->setScanRange(i, ok ? r : 0.0f);
+      obs->setScanRangeValidity(i, ok);
+    }
+    const double yaw = laser_pose.theta + first + 0.5 * obs->aperture;
+    obs->sensorPose = mrpt::poses::CPose3D(laser_pose.x, laser_pose.y, 0.0, yaw, 0.0, 0.0);
+    sf.insert(obs);
+  }
+  if (mode != LocalizationMode::LASER)
+  {
+    auto z = std::make_shared<CObservationPlaceClass>();
+    if (use_place && place && place->valid(s.model.classes.size()))
+    {
+      z->label = place->label;
+      z->probabilities = place->probabilities;
+    }
+    z->sensorPose = mrpt::poses::CPose3D(laser_pose.x, laser_pose.y, 0.0, laser_pose.theta, 0.0, 0.0);
+    sf.insert(z);
+  }
+  s.pf.executeOn(s.pdf, &actions, &sf);
+  const auto t1 = std::chrono::steady_clock::now();
+  s.accumulated = mrpt::poses::CPose2D();
+  s.last_stamp = stamp;
+  ++s.updates;
+  result.updated = true;
+  result.seconds = std::chrono::duration<double>(t1 - t0).count();
+  result.particles = s.pdf.m_particles.size();
+  return result;
 }
+
 Pose2D SemanticLocalizer::meanPose() const
 {
-  return {};
+  Pose2D p;
+  if (impl_->pdf.m_particles.empty())
+    return p;
+  mrpt::poses::CPose2D m;
+  impl_->pdf.getMean(m);
+  p.x = m.x();
+  p.y = m.y();
+  p.theta = m.phi();
+  return p;
 }
+
 std::array<double, 9> SemanticLocalizer::covariance() const
 {
-  return {};
+  std::array<double, 9> c{};
+  if (impl_->pdf.m_particles.empty())
+    return c;
+  const auto [cov, mean] = impl_->pdf.getCovarianceAndMean();
+  (void)mean;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      c[static_cast<std::size_t>(i * 3 + j)] = cov(i, j);
+  return c;
 }
+
 std::vector<Pose2D> SemanticLocalizer::particlePoses() const
 {
-  return {};
+  std::vector<Pose2D> out;
+  out.reserve(impl_->pdf.m_particles.size());
+  for (const auto& p : impl_->pdf.m_particles)
+    out.push_back(Pose2D{p.d.x, p.d.y, p.d.phi});
+  return out;
 }
+
 std::vector<double> SemanticLocalizer::particleWeights() const
 {
-  return {};
+  const auto& parts = impl_->pdf.m_particles;
+  std::vector<double> w(parts.size(), 0.0);
+  if (parts.empty())
+    return w;
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (const auto& p : parts)
+    max_lw = std::max(max_lw, p.log_w);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+  {
+    w[i] = std::exp(parts[i].log_w - max_lw);
+    sum += w[i];
+  }
+  for (double& v : w)
+    v /= sum;
+  return w;
 }
+
 std::size_t SemanticLocalizer::particleCount() const
 {
-  return 0;
+  return impl_->pdf.m_particles.size();
 }
+
 bool SemanticLocalizer::converged() const
 {
-  return false;
+  if (impl_->pdf.m_particles.empty())
+    return false;
+  const std::array<double, 9> c = covariance();
+  // Largest eigenvalue of the 2x2 position covariance.
+  const double a = c[0];
+  const double b = c[1];
+  const double d = c[4];
+  const double lmax = 0.5 * (a + d) + std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  const double sxy = impl_->config.converged_std_xy;
+  const double st = impl_->config.converged_std_theta;
+  return lmax < sxy * sxy && c[8] < st * st;
 }
+
 double SemanticLocalizer::lastUpdateStamp() const
 {
-  return std::numeric_limits<double>::quiet_NaN();
+  return impl_->last_stamp;
 }
+
 std::size_t SemanticLocalizer::updateCount() const
 {
-  return 0;
+  return impl_->updates;
 }
+
 const SemanticLocalizerConfig& SemanticLocalizer::config() const
 {
   return impl_->config;
 }
+
 const PlaceObservationModel& SemanticLocalizer::observationModel() const
 {
   return impl_->model;
 }
+
 }  // namespace semantic_places

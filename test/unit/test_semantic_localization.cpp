@@ -1,0 +1,368 @@
+// Unit tests of the semantic observation model (Rottmann et al. 2005, Eq. 5), its MRPT registration and the
+// SemanticLocalizer facade. Hand-computed values; the synthetic check of mrpt_extension.md, section 7.
+#include <gtest/gtest.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/io/CMemoryStream.h>
+#include <mrpt/maps/CMultiMetricMap.h>
+#include <mrpt/obs/CObservation2DRangeScan.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <cmath>
+#include <random>
+
+#include "semantic_places/core/labelled_map.h"
+#include "semantic_places/core/observation_place_class.h"
+#include "semantic_places/core/scan_simulator.h"
+#include "semantic_places/core/semantic_grid_map.h"
+#include "semantic_places/core/semantic_localizer.h"
+
+using namespace semantic_places;
+
+namespace
+{
+/// A 2-cell-wide strip: cell (0, 0) class 0, cell (1, 0) class 1, cell (2, 0) unlabelled, 1 m cells.
+CSemanticGridMap2D threeCells()
+{
+  CSemanticGridMap2D m(0.0, 3.0, 0.0, 1.0, 1.0, 2);
+  m.setCellClass(0, 0, 0);
+  m.setCellClass(1, 0, 1);
+  m.likelihoodOptions.confusion = {0.8, 0.2, 0.3, 0.7};  // P(z = j | c), rows c
+  m.likelihoodOptions.epsilon = 0.1;
+  m.likelihoodOptions.alpha = 1.0;
+  m.likelihoodOptions.occupancy_prior = false;
+  return m;
+}
+
+CObservationPlaceClass label(int j)
+{
+  CObservationPlaceClass z;
+  z.label = j;
+  return z;
+}
+
+/// Two equal halves (x < 10: class 0 "a", x >= 10: class 1 "b") of an all-free 20 x 10 m world, 0.1 m cells.
+LabelledMap twoHalves()
+{
+  cv::Mat states(100, 200, CV_8UC1, cv::Scalar(static_cast<int>(CellState::FREE)));
+  cv::Mat labels(100, 200, CV_8UC1, cv::Scalar(1));
+  labels.colRange(100, 200).setTo(2);
+  LabelledMap map;
+  std::string error;
+  EXPECT_TRUE(LabelledMap::create(states, labels, 0.1, 0.0, 0.0, 0.0, {{1, "a"}, {2, "b"}}, &map, &error)) << error;
+  return map;
+}
+
+double massLeft(const SemanticLocalizer& loc)
+{
+  const auto poses = loc.particlePoses();
+  const auto w = loc.particleWeights();
+  double m = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    if (poses[i].x < 10.0)
+      m += w[i];
+  return m;
+}
+}  // namespace
+
+TEST(SemanticGridMap, HardLabelLikelihoodIsTheFlooredConfusionEntry)
+{
+  const CSemanticGridMap2D m = threeCells();
+  // Eq. 5 with the floor: log(eps + (1 - eps) P(z | xi)).
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), 0.5, 0.5), std::log(0.1 + 0.9 * 0.8), 1e-12);
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), 1.5, 0.5), std::log(0.1 + 0.9 * 0.3), 1e-12);
+  EXPECT_NEAR(m.logLikelihoodAt(label(1), 1.5, 0.5), std::log(0.1 + 0.9 * 0.7), 1e-12);
+  // Unlabelled cell and outside the grid: the class-averaged likelihood (0.8 + 0.3) / 2 = 0.55.
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), 2.5, 0.5), std::log(0.1 + 0.9 * 0.55), 1e-12);
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), -4.0, 0.5), std::log(0.1 + 0.9 * 0.55), 1e-12);
+}
+
+TEST(SemanticGridMap, ProbabilityVectorUsesTheExpectedConfusion)
+{
+  const CSemanticGridMap2D m = threeCells();
+  CObservationPlaceClass z;
+  z.probabilities = {0.6, 0.4};
+  // class 0: 0.8 * 0.6 + 0.2 * 0.4 = 0.56; class 1: 0.3 * 0.6 + 0.7 * 0.4 = 0.46.
+  EXPECT_NEAR(m.classLikelihood(z, 0, 0), 0.56, 1e-12);
+  EXPECT_NEAR(m.classLikelihood(z, 1, 0), 0.46, 1e-12);
+  EXPECT_NEAR(m.logLikelihoodAt(z, 0.5, 0.5), std::log(0.1 + 0.9 * 0.56), 1e-12);
+  // A one-hot vector equals the hard label.
+  z.probabilities = {0.0, 1.0};
+  EXPECT_NEAR(m.logLikelihoodAt(z, 0.5, 0.5), m.logLikelihoodAt(label(1), 0.5, 0.5), 1e-12);
+}
+
+TEST(SemanticGridMap, TemperingScalesTheClassTermOnly)
+{
+  CSemanticGridMap2D m = threeCells();
+  m.likelihoodOptions.alpha = 0.5;
+  m.likelihoodOptions.occupancy_prior = true;
+  m.setCellFree(0, 0, 0.25f);
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), 0.5, 0.5), 0.5 * std::log(0.82) + std::log(0.25), 1e-6);
+}
+
+TEST(SemanticGridMap, FloorKeepsEveryLogLikelihoodFinite)
+{
+  CSemanticGridMap2D m = threeCells();
+  m.likelihoodOptions.confusion = {1.0, 0.0, 0.0, 1.0};  // a "perfect" classifier
+  // One misclassification costs log(eps) = log(0.1), not -inf.
+  EXPECT_NEAR(m.logLikelihoodAt(label(1), 0.5, 0.5), std::log(0.1), 1e-12);
+  m.likelihoodOptions.epsilon = 0.0;
+  const double ll = m.logLikelihoodAt(label(1), 0.5, 0.5);
+  EXPECT_TRUE(std::isfinite(ll));
+  EXPECT_DOUBLE_EQ(ll, CSemanticGridMap2D::MIN_LOG_LIKELIHOOD);
+  // Occupied cell with the prior: log(floor), finite.
+  m.likelihoodOptions.occupancy_prior = true;
+  m.likelihoodOptions.occupancy_prior_floor = 1e-3;
+  m.setCellFree(0, 0, 0.0f);
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), 0.5, 0.5), std::log(1e-3), 1e-9);
+  CObservationPlaceClass bad;
+  bad.probabilities = {std::nan(""), -1.0};
+  EXPECT_TRUE(std::isfinite(m.logLikelihoodAt(bad, 0.5, 0.5)));
+}
+
+TEST(SemanticGridMap, NoClassInformationAppliesOnlyThePrior)
+{
+  CSemanticGridMap2D m = threeCells();
+  m.likelihoodOptions.occupancy_prior = true;
+  m.setCellFree(1, 0, 0.5f);
+  CObservationPlaceClass none;
+  EXPECT_NEAR(m.logLikelihoodAt(none, 0.5, 0.5), 0.0, 1e-12);
+  EXPECT_NEAR(m.logLikelihoodAt(none, 1.5, 0.5), std::log(0.5), 1e-7);
+}
+
+TEST(SemanticGridMap, OtherObservationClassesAreNeutral)
+{
+  CSemanticGridMap2D m = threeCells();
+  mrpt::obs::CObservation2DRangeScan scan;
+  scan.resizeScan(3);
+  EXPECT_DOUBLE_EQ(m.computeObservationLikelihood(scan, mrpt::poses::CPose3D(0.5, 0.5, 0, 0, 0, 0)), 0.0);
+  EXPECT_FALSE(m.canComputeObservationLikelihood(scan));
+  const CObservationPlaceClass z = label(0);
+  EXPECT_NEAR(m.computeObservationLikelihood(z, mrpt::poses::CPose3D(1.5, 0.5, 0, 0, 0, 0)), std::log(0.37), 1e-12);
+}
+
+TEST(SemanticGridMap, CellDistributionMixesTheClasses)
+{
+  CSemanticGridMap2D m = threeCells();
+  m.setCellDistribution(2, 0, {1.0, 3.0});  // normalised to 0.25 / 0.75
+  EXPECT_NEAR(m.classLikelihood(label(0), 2, 0), 0.25 * 0.8 + 0.75 * 0.3, 1e-12);
+  EXPECT_NEAR(m.logLikelihoodAt(label(0), 2.5, 0.5), std::log(0.1 + 0.9 * 0.425), 1e-12);
+}
+
+TEST(SemanticGridMap, IniSectionCreatesTheMapThroughTheRegistry)
+{
+  const std::string ini = R"(
+[MetricMap]
+occupancyGrid_count=1
+semanticGrid_count=1
+[MetricMap_occupancyGrid_00_creationOpts]
+min_x=-10
+max_x=10
+min_y=-5
+max_y=5
+resolution=0.1
+[MetricMap_semanticGrid_00_creationOpts]
+min_x=-10
+max_x=10
+min_y=-5
+max_y=5
+resolution=0.1
+num_classes=3
+[MetricMap_semanticGrid_00_likelihoodOpts]
+epsilon=0.2
+alpha=0.5
+accuracy=0.7
+)";
+  mrpt::config::CConfigFileMemory cfg(ini);
+  mrpt::maps::TSetOfMetricMapInitializers inits;
+  inits.loadFromConfigFile(cfg, "MetricMap");
+  mrpt::maps::CMultiMetricMap mm(inits);
+  ASSERT_EQ(mm.countMapsByClass<CSemanticGridMap2D>(), 1u);
+  const auto sg = mm.mapByClass<CSemanticGridMap2D>();
+  ASSERT_TRUE(sg);
+  EXPECT_EQ(sg->numClasses(), 3u);
+  EXPECT_EQ(sg->sizeX(), 200);
+  EXPECT_EQ(sg->sizeY(), 100);
+  EXPECT_DOUBLE_EQ(sg->likelihoodOptions.epsilon, 0.2);
+  EXPECT_DOUBLE_EQ(sg->likelihoodOptions.alpha, 0.5);
+  ASSERT_EQ(sg->likelihoodOptions.confusion.size(), 9u);
+  EXPECT_DOUBLE_EQ(sg->likelihoodOptions.confusion[0], 0.7);
+  EXPECT_DOUBLE_EQ(sg->likelihoodOptions.confusion[1], 0.15);
+  // The multi-map sums its maps: the grid scores a place observation 0, the semantic grid alpha * log(...).
+  sg->setCellClass(100, 50, 1);
+  const CObservationPlaceClass z = label(1);
+  EXPECT_NEAR(mm.computeObservationLikelihood(z, mrpt::poses::CPose3D(0.05, 0.05, 0, 0, 0, 0)),
+              0.5 * std::log(0.2 + 0.8 * 0.7), 1e-9);
+}
+
+TEST(SemanticGridMap, ObservationSerialisesThroughAnArchive)
+{
+  CObservationPlaceClass z;
+  z.label = 2;
+  z.probabilities = {0.1, 0.2, 0.7};
+  z.sensorPose = mrpt::poses::CPose3D(0.1, 0.0, 0.3, 0.0, 0.0, 0.0);
+  mrpt::io::CMemoryStream buf;
+  auto arch = mrpt::serialization::archiveFrom(buf);
+  arch << z;
+  buf.Seek(0);
+  auto obj = arch.ReadObject();
+  auto back = std::dynamic_pointer_cast<CObservationPlaceClass>(obj);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->label, 2);
+  EXPECT_EQ(back->probabilities, z.probabilities);
+  EXPECT_NEAR(back->sensorPose.z(), 0.3, 1e-12);
+}
+
+TEST(SemanticLocalizer, ConfigAndModelValidationNameTheField)
+{
+  SemanticLocalizerConfig c;
+  std::string error;
+  EXPECT_TRUE(c.validate(&error)) << error;
+  c.semantic_epsilon = 1.0;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("semantic_epsilon"), std::string::npos) << error;
+  c = SemanticLocalizerConfig();
+  c.semantic_alpha = 0.0;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("semantic_alpha"), std::string::npos) << error;
+  PlaceObservationModel m = PlaceObservationModel::symmetric({"a", "b"}, 0.8);
+  EXPECT_TRUE(m.validate(&error)) << error;
+  m.confusion[1] = 0.5;
+  EXPECT_FALSE(m.validate(&error));
+  EXPECT_NE(error.find("row 0"), std::string::npos) << error;
+  LocalizationMode mode;
+  EXPECT_TRUE(parseLocalizationMode("semantic_laser", &mode));
+  EXPECT_EQ(mode, LocalizationMode::SEMANTIC_LASER);
+  EXPECT_FALSE(parseLocalizationMode("amcl", &mode));
+}
+
+// mrpt_extension.md, section 7: mass on the correct half 0.75 / 0.90 / 0.96 after 1 / 2 / 3 observations
+// (closed form: odds ((eps + (1 - eps) p) / (eps + (1 - eps)(1 - p)))^k = 2.93^k).
+TEST(SemanticLocalizer, TwoHalvesSyntheticCheck)
+{
+  const LabelledMap map = twoHalves();
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::SEMANTIC;
+  c.particles = 10000;
+  c.semantic_epsilon = 0.1;
+  c.resample_ess = 0.0;  // never resample: the mass is then exactly the weight sum
+  c.seed = 7;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetUniformFreeSpace();
+  ASSERT_EQ(loc.particleCount(), 10000u);
+  EXPECT_NEAR(massLeft(loc), 0.5, 0.02);
+  const double odds = (0.1 + 0.9 * 0.8) / (0.1 + 0.9 * 0.2);
+  PlaceObservation z;
+  z.label = 0;  // "a": the robot is in the left half
+  for (int k = 1; k <= 3; ++k)
+  {
+    const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &z, k, true);
+    ASSERT_TRUE(u.updated);
+    const double expected = std::pow(odds, k) / (1.0 + std::pow(odds, k));
+    EXPECT_NEAR(massLeft(loc), expected, 0.02) << "after " << k << " observations";
+  }
+  EXPECT_NEAR(massLeft(loc), 0.96, 0.02);
+  EXPECT_EQ(loc.updateCount(), 3u);
+  EXPECT_DOUBLE_EQ(loc.lastUpdateStamp(), 3.0);
+}
+
+TEST(SemanticLocalizer, OdometryModeIgnoresPlaceObservations)
+{
+  const LabelledMap map = twoHalves();
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::ODOMETRY;
+  c.particles = 10000;
+  c.resample_ess = 0.0;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetUniformFreeSpace();
+  PlaceObservation z;
+  z.label = 0;
+  for (int k = 0; k < 3; ++k)
+    loc.update(Pose2D{}, nullptr, Pose2D{}, &z, k, true);
+  EXPECT_NEAR(massLeft(loc), 0.5, 0.03);
+}
+
+TEST(SemanticLocalizer, UpdatesOnlyAfterEnoughMotion)
+{
+  const LabelledMap map = twoHalves();
+  SemanticLocalizerConfig c;
+  c.particles = 500;
+  c.update_min_d = 0.2;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, {0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001});
+  EXPECT_FALSE(loc.update(Pose2D{0.1, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, 1.0).updated);
+  EXPECT_TRUE(std::isnan(loc.lastUpdateStamp()));
+  EXPECT_TRUE(loc.update(Pose2D{0.15, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, 2.0).updated);
+  // The accumulated 0.25 m moved the cloud.
+  EXPECT_NEAR(loc.meanPose().x, 5.25, 0.05);
+  EXPECT_NEAR(loc.meanPose().y, 5.0, 0.05);
+  EXPECT_TRUE(loc.converged());
+}
+
+TEST(SemanticLocalizer, ResetGaussianHasTheRequestedMoments)
+{
+  const LabelledMap map = twoHalves();
+  SemanticLocalizerConfig c;
+  c.particles = 20000;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{4.0, 6.0, 1.0}, {0.25, 0.1, 0, 0.1, 0.16, 0, 0, 0, 0.04});
+  const Pose2D m = loc.meanPose();
+  EXPECT_NEAR(m.x, 4.0, 0.02);
+  EXPECT_NEAR(m.y, 6.0, 0.02);
+  EXPECT_NEAR(m.theta, 1.0, 0.01);
+  const auto cov = loc.covariance();
+  EXPECT_NEAR(cov[0], 0.25, 0.015);
+  EXPECT_NEAR(cov[1], 0.1, 0.01);
+  EXPECT_NEAR(cov[4], 0.16, 0.01);
+  EXPECT_NEAR(cov[8], 0.04, 0.003);
+  EXPECT_FALSE(loc.converged());  // position std 0.6 m > 0.5 m
+}
+
+// The laser model: a scan simulated at a known pose in a room pulls a cloud started 0.3 m off back to the truth.
+TEST(SemanticLocalizer, LaserModeRecoversAnOffsetPose)
+{
+  cv::Mat states(80, 120, CV_8UC1, cv::Scalar(static_cast<int>(CellState::FREE)));
+  states.row(0).setTo(static_cast<int>(CellState::OCCUPIED));
+  states.row(79).setTo(static_cast<int>(CellState::OCCUPIED));
+  states.col(0).setTo(static_cast<int>(CellState::OCCUPIED));
+  states.col(119).setTo(static_cast<int>(CellState::OCCUPIED));
+  states(cv::Rect(30, 20, 10, 30)).setTo(static_cast<int>(CellState::OCCUPIED));  // a pillar breaks the symmetry
+  cv::Mat labels(80, 120, CV_8UC1, cv::Scalar(1));
+  LabelledMap map;
+  std::string error;
+  ASSERT_TRUE(LabelledMap::create(states, labels, 0.05, 0.0, 0.0, 0.0, {{1, "room"}}, &map, &error)) << error;
+  ScanSimulatorConfig sc;
+  sc.beams = 360;
+  sc.max_range = 10.0;
+  sc.angle_min = -1.5;  // not centred: checks the beam-angle conversion
+  sc.fov = 4.0;
+  sc.angle_increment = 4.0 / 359.0;
+  ScanSimulator sim;
+  ASSERT_TRUE(sim.setup(map, sc, &error)) << error;
+  std::mt19937_64 rng(3);
+  LaserScan scan;
+  const double tx = 4.0;
+  const double ty = 2.0;
+  const double tt = 0.4;
+  sim.simulate(tx, ty, tt, &rng, &scan);
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::LASER;
+  c.particles = 3000;
+  c.laser_decimation = 5;
+  SemanticLocalizer loc;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"room", "corridor"}, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{tx + 0.3, ty - 0.2, tt + 0.1}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.03});
+  for (int k = 0; k < 8; ++k)
+    loc.update(Pose2D{}, &scan, Pose2D{}, nullptr, k, true);
+  const Pose2D m = loc.meanPose();
+  EXPECT_NEAR(m.x, tx, 0.1);
+  EXPECT_NEAR(m.y, ty, 0.1);
+  EXPECT_NEAR(m.theta, tt, 0.05);
+}

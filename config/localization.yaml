@@ -33,13 +33,14 @@ semantic_epsilon: 0.1
 occupancy_prior: true
 occupancy_prior_floor: 0.001
 
-# Particles. With kld_adaptive (as amcl) a reset draws max_particles and KLD sampling (MRPT, exact chi2 quantile)
-# keeps between min_particles and max_particles; without it the filter keeps max_particles and resamples when the
-# effective sample size falls below resample_ess * N. Unit: particles. 1 <= min <= max. Defaults: 100, 5000
+# Particles. Without kld_adaptive the filter keeps max_particles and resamples when the effective sample size
+# falls below resample_ess * N; with it (amcl always adapts) a reset draws max_particles and MRPT's KLD sampling
+# (exact chi2 quantile) keeps between min_particles and max_particles. Unit: particles. 1 <= min <= max.
+# Defaults: 100, 5000
 min_particles: 100
 max_particles: 5000
-# Unit: none (bool). Default: true
-kld_adaptive: true
+# Unit: none (bool). Default: false
+kld_adaptive: false
 # KLD bound: error kld_err between the true and the sampled distribution with probability kld_z (amcl's names;
 # MRPT's KLD_epsilon and 1 - KLD_delta). Units: none. Defaults: 0.01, 0.99
 kld_err: 0.01

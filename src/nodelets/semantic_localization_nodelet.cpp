@@ -102,8 +102,10 @@ private:
   bool readParameters(ros::NodeHandle& pnh);
   /// Loads ~model's hmm observation statistics into observation_model_; false (after a fatal message) on failure.
   bool loadObservationModel(const std::string& path);
-  /// Initialises the filter on the map and resets it to the initial pose; false with a reason on failure.
-  bool startFilter(const OccupancyClassGrid* grid, std::string* error);
+  /// Initialises the filter on a map (LabelledMap or OccupancyClassGrid) and resets it to the initial pose; false
+  /// with a reason in *error (MRPT exceptions included).
+  template <typename Map>
+  bool startFilter(const Map& map, std::string* error);
 
   void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
@@ -181,7 +183,8 @@ private:
   std::size_t scans_no_laser_tf_ = 0;
   std::size_t places_refused_ = 0;
   std::size_t initial_poses_refused_ = 0;
-  std::vector<double> step_ms_;  ///< wall time of each filter step (the newest 10,000)
+  std::size_t filter_errors_ = 0;  ///< exceptions out of the filter
+  std::vector<double> step_ms_;    ///< wall time of each filter step (the newest 10,000)
   double window_max_ms_ = 0.0;
   std::size_t window_steps_ = 0;
   double window_sum_ms_ = 0.0;
@@ -219,14 +222,12 @@ void SemanticLocalizationNodelet::onInit()
     {
       NODELET_WARN("~map_file: %s", w.c_str());
     }
-    if (!localizer_.init(map, observation_model_, config_, &error, class_map_))
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!startFilter(map, &error))
     {
       NODELET_FATAL("cannot start the filter on ~map_file %s: %s; not localizing", map_file.c_str(), error.c_str());
       return;
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    localizer_.resetGaussian(initial_pose_, initial_cov_);
-    filter_ready_ = true;
     // The occupancy grid (map_server's trinary values: 0 free, 100 occupied, -1 unknown), row 0 at the bottom.
     auto grid = boost::make_shared<nav_msgs::OccupancyGrid>();
     grid->header.frame_id = global_frame_;
@@ -329,7 +330,7 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
     return fatal("min_particles", "must be >= 1 and <= ~max_particles (got " + std::to_string(min_particles) + " and " +
                                       std::to_string(max_particles) + ")");
   }
-  pnh.param("kld_adaptive", config_.kld_adaptive, true);
+  pnh.param("kld_adaptive", config_.kld_adaptive, false);
   // Without KLD the filter keeps max_particles; with KLD a reset draws max_particles and KLD then adapts (amcl).
   config_.particles = config_.max_particles;
   double kld_err = 0.01;
@@ -498,6 +499,28 @@ bool SemanticLocalizationNodelet::loadObservationModel(const std::string& path)
   return true;
 }
 
+template <typename Map>
+bool SemanticLocalizationNodelet::startFilter(const Map& map, std::string* error)
+{
+  try
+  {
+    if (!localizer_.init(map, observation_model_, config_, error, class_map_))
+    {
+      return false;
+    }
+    localizer_.resetGaussian(initial_pose_, initial_cov_);
+  }
+  catch (const std::exception& e)
+  {
+    *error = e.what();
+    return false;
+  }
+  filter_ready_ = true;
+  force_update_ = true;
+  have_map_to_odom_ = false;
+  return true;
+}
+
 void SemanticLocalizationNodelet::mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg)
 {
   OccupancyClassGrid grid;
@@ -519,15 +542,13 @@ void SemanticLocalizationNodelet::mapCb(const nav_msgs::OccupancyGrid::ConstPtr&
   }
   std::lock_guard<std::mutex> lock(mutex_);
   std::string error;
-  if (!localizer_.init(grid, observation_model_, config_, &error, class_map_))
+  // A new map: back to the initial pose (amcl does the same).
+  if (!startFilter(grid, &error))
   {
+    filter_ready_ = false;
     NODELET_ERROR("map (%u x %u): cannot start the filter on it: %s", msg->info.width, msg->info.height, error.c_str());
     return;
   }
-  // A new map: back to the initial pose (amcl does the same).
-  localizer_.resetGaussian(initial_pose_, initial_cov_);
-  filter_ready_ = true;
-  force_update_ = true;
   NODELET_INFO("map %u x %u cells of %.3f m received: filter started", msg->info.width, msg->info.height,
                msg->info.resolution);
   publishEstimate(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
@@ -663,8 +684,17 @@ void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr&
   LaserScan scan;
   fromRosScan(*msg, &scan);
   const PlaceObservation* place = placeFor(msg->header.stamp);
-  const LocalizerUpdate result =
-      localizer_.update(increment, &scan, laser, place, msg->header.stamp.toSec(), force_update_);
+  LocalizerUpdate result;
+  try
+  {
+    result = localizer_.update(increment, &scan, laser, place, msg->header.stamp.toSec(), force_update_);
+  }
+  catch (const std::exception& e)  // MRPT reports failures as exceptions: never take the manager down
+  {
+    ++filter_errors_;
+    NODELET_ERROR_THROTTLE(5.0, "filter step failed: %s (%zu failures)", e.what(), filter_errors_);
+    return;
+  }
   if (result.updated)
   {
     force_update_ = false;
@@ -775,7 +805,15 @@ void SemanticLocalizationNodelet::initialPoseCb(const geometry_msgs::PoseWithCov
     initial_cov_ = cov;
     return;
   }
-  localizer_.resetGaussian(mean, cov);
+  try
+  {
+    localizer_.resetGaussian(mean, cov);
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_ERROR("initialpose: cannot reset the filter: %s", e.what());
+    return;
+  }
   force_update_ = true;
   NODELET_INFO("initialpose (%.3f, %.3f, %.3f): %zu particles drawn around it", mean.x, mean.y, mean.theta,
                localizer_.particleCount());
@@ -796,7 +834,15 @@ bool SemanticLocalizationNodelet::globalLocalizationCb(std_srvs::Empty::Request&
     NODELET_WARN("global_localization: no map yet");
     return false;
   }
-  localizer_.resetUniformFreeSpace();
+  try
+  {
+    localizer_.resetUniformFreeSpace();
+  }
+  catch (const std::exception& e)
+  {
+    NODELET_ERROR("global_localization failed: %s", e.what());
+    return false;
+  }
   force_update_ = true;
   NODELET_INFO("global_localization: %zu particles uniform over the free space", localizer_.particleCount());
   publishEstimate(ros::Time::now());
@@ -818,6 +864,10 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   if (!filter_ready_)
   {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no map yet");
+  }
+  else if (filter_errors_ > 0)
+  {
+    stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "%zu filter steps failed", filter_errors_);
   }
   else if (!localizer_.converged())
   {
@@ -847,6 +897,7 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   stat.add("scans dropped without tf (total)", scans_dropped_ + scans_no_laser_tf_);
   stat.add("place messages refused (total)", places_refused_);
   stat.add("initial poses refused (total)", initial_poses_refused_);
+  stat.add("filter failures (total)", filter_errors_);
   window_steps_ = 0;
   window_sum_ms_ = 0.0;
   window_max_ms_ = 0.0;

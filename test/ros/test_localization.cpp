@@ -176,6 +176,19 @@ TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
   if (global)
   {
     ASSERT_TRUE(ros::service::waitForService("/global_localization", ros::Duration(10.0)));
+    // The latched cloud of the initial pose first, so that the next one is the service's.
+    const ros::WallTime c0 = ros::WallTime::now();
+    while ((ros::WallTime::now() - c0).toSec() < 10.0)
+    {
+      {
+        std::lock_guard<std::mutex> lock(c.mutex_);
+        if (!c.clouds_.empty())
+        {
+          break;
+        }
+      }
+      ros::WallDuration(0.02).sleep();
+    }
     std::size_t clouds_before = 0;
     {
       std::lock_guard<std::mutex> lock(c.mutex_);

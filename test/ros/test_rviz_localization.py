@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """rviz renders the particle cloud of SemanticLocalization: run under xvfb-run by test/rostest/rviz_localization.test.
 
-1. /particlecloud (geometry_msgs/PoseArray, frame map) carries particles and /amcl_pose is latched.
+1. /particlecloud (geometry_msgs/PoseArray, frame map, latched) carries a spread-out cloud, /amcl_pose is latched.
 2. rviz with ~config: screenshots (import -window root) every 2 s until the particles' green (120; 255; 0 in the
-   config) covers at least ~min_particle_pixels pixels and the scan's orange (255; 80; 0) is visible (so that a
-   blank or half-drawn window cannot pass); rviz must still be running then.
+   config) covers at least ~min_particle_pixels pixels and the map's free-cell grey (192; 192; 192 as rendered) is
+   visible (so that a blank or half-drawn window cannot pass); rviz must still be running then.
 3. Control: the same config with the PoseArray display disabled, as long as run 2 took plus 4 s: at most
-   ~max_control_pixels green pixels, and the scan still visible.
+   ~max_control_pixels green pixels, and the map still visible.
 The screenshots go next to the test's XML result (build/test_results/semantic_places/).
 """
 import os
@@ -23,9 +23,9 @@ import rostest
 from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 
 PARTICLE_GREEN = (120, 255, 0)  # the PoseArray display's colour in rviz/localization.rviz (chartreuse)
-SCAN_ORANGE = (255, 80, 0)  # the LaserScan display's colour
-MIN_SCAN_PIXELS = 50
-TOLERANCE = 40  # per channel: antialiased arrow edges still count, the map greys and the scan orange do not
+MAP_FREE_GREY = (192, 192, 192)  # free cells of the Map display (alpha 0.7 over the background), as rendered
+MIN_MAP_PIXELS = 10000
+TOLERANCE = 40  # per channel: antialiased arrow edges still count, the map greys do not
 HISTOGRAM_LINE = re.compile(r'^\s*(\d+):\s*\(\s*(\d+),\s*(\d+),\s*(\d+)')
 
 
@@ -37,18 +37,19 @@ def results_dir():
 
 
 def colour_pixels(png):
-    """Pixels near the particle green and near the scan orange in png (ImageMagick histogram)."""
+    """Pixels near the particle green and near the map's free grey in png (ImageMagick histogram)."""
     out = subprocess.run(['convert', png, '-alpha', 'off', '-depth', '8', '-format', '%c', 'histogram:info:-'],
                          check=True, capture_output=True, text=True).stdout
-    counts = {'particles': 0, 'scan': 0}
+    counts = {'particles': 0, 'map': 0}
     for line in out.splitlines():
         m = HISTOGRAM_LINE.match(line)
         if not m:
             continue
         n, rgb = int(m.group(1)), tuple(int(v) for v in m.group(2, 3, 4))
-        for name, ref in (('particles', PARTICLE_GREEN), ('scan', SCAN_ORANGE)):
-            if all(abs(a - b) <= TOLERANCE for a, b in zip(rgb, ref)):
-                counts[name] += n
+        if all(abs(a - b) <= TOLERANCE for a, b in zip(rgb, PARTICLE_GREEN)):
+            counts['particles'] += n
+        if all(abs(a - b) <= 8 for a, b in zip(rgb, MAP_FREE_GREY)):
+            counts['map'] += n
     return counts
 
 
@@ -93,6 +94,8 @@ class RvizLocalization(unittest.TestCase):
         cloud = rospy.wait_for_message('/particlecloud', PoseArray, timeout=20.0)
         self.assertEqual(cloud.header.frame_id, 'map')
         self.assertGreater(len(cloud.poses), 50)
+        xs = [p.position.x for p in cloud.poses]
+        self.assertGreater(max(xs) - min(xs), 4.0, 'the cloud is not spread around the initial pose')
         pose = rospy.wait_for_message('/amcl_pose', PoseWithCovarianceStamped, timeout=5.0)
         self.assertEqual(pose.header.frame_id, 'map')
 
@@ -105,13 +108,13 @@ class RvizLocalization(unittest.TestCase):
             self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
             shot = self.shoot('rviz_localization.png')
             counts = colour_pixels(shot)
-            if counts['particles'] >= min_pixels and counts['scan'] >= MIN_SCAN_PIXELS:
+            if counts['particles'] >= min_pixels and counts['map'] >= MIN_MAP_PIXELS:
                 break
         elapsed = time.time() - start
         self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
         self.stopRviz()
         rospy.loginfo('particles shot %s after %.1f s: pixels %s', shot, elapsed, counts)
-        self.assertGreaterEqual(counts['scan'], MIN_SCAN_PIXELS, 'rviz shows no scan (%s) in %s' % (counts, shot))
+        self.assertGreaterEqual(counts['map'], MIN_MAP_PIXELS, 'rviz shows no map (%s) in %s' % (counts, shot))
         self.assertGreaterEqual(counts['particles'], min_pixels,
                                 'rviz shows no particle cloud (%s) in %s' % (counts, shot))
 
@@ -130,8 +133,8 @@ class RvizLocalization(unittest.TestCase):
         self.stopRviz()
         control_counts = colour_pixels(control_shot)
         rospy.loginfo('control shot %s: pixels %s', control_shot, control_counts)
-        self.assertGreaterEqual(control_counts['scan'], MIN_SCAN_PIXELS,
-                                'control rviz shows no scan (%s) in %s' % (control_counts, control_shot))
+        self.assertGreaterEqual(control_counts['map'], MIN_MAP_PIXELS,
+                                'control rviz shows no map (%s) in %s' % (control_counts, control_shot))
         self.assertLessEqual(control_counts['particles'], max_control,
                              'particle green without the cloud display (%s) in %s' % (control_counts, control_shot))
 

@@ -169,10 +169,24 @@ install(TARGETS ${PROJECT_NAME}_localization
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
 )
+# Tool and benchmark (they link only the ROS-free libraries).
+add_executable(localization_experiment src/tools/localization_experiment.cpp)
+target_link_libraries(localization_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_localization
+  ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+add_executable(bench_localization src/bench/bench_localization.cpp)
+target_link_libraries(bench_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_core)
+install(TARGETS localization_experiment bench_localization
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
 if(CATKIN_ENABLE_TESTING)
   find_package(GTest REQUIRED)
   catkin_add_gtest(test_semantic_localization test/unit/test_semantic_localization.cpp)
   target_link_libraries(test_semantic_localization ${PROJECT_NAME}_localization GTest::gtest_main)
+  catkin_add_gtest(test_localization_tools test/unit/test_localization_tools.cpp)
+  target_compile_definitions(test_localization_tools PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_localization_tools nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(test_localization_tools localization_experiment bench_localization generate_world simulate_run)
 endif()
 # [localization end]
 

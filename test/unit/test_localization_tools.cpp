@@ -1,0 +1,167 @@
+// localization_experiment and bench_localization as a user meets them: --help, exit code 2 naming the file on bad
+// input, no partial output, and a small end-to-end run on a generated ambiguous world and its simulated run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace
+{
+struct Result
+{
+  int code = -1;
+  std::string output;  ///< stdout and stderr
+};
+
+Result runCommand(const std::string& cmd)
+{
+  Result r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p)
+    return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
+    r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+Result run(const std::string& tool, const std::string& args)
+{
+  return runCommand(std::string(TOOLS_DIR) + "/" + tool + " " + args);
+}
+
+bool exists(const std::string& p)
+{
+  return access(p.c_str(), F_OK) == 0;
+}
+
+std::string tempDir()
+{
+  char tmpl[] = "/tmp/test_localization_tools_XXXXXX";
+  const char* d = mkdtemp(tmpl);
+  return d ? d : "/tmp";
+}
+
+/// A generated ambiguous world and a 40 s simulated run in it (once for the whole file).
+struct Fixture
+{
+  std::string dir;
+  std::string world;
+  std::string bag;
+  bool ok = false;
+  std::string log;
+  Fixture()
+  {
+    dir = tempDir();
+    world = dir + "/world";
+    bag = dir + "/run.bag";
+    const Result g = run("generate_world", "--config " + std::string(PACKAGE_DIR) +
+                                               "/config/ambiguous_worlds.yaml --style ambiguous_corridor --seed 3 "
+                                               "--out " +
+                                               world);
+    const Result s = run("simulate_run", "--world " + world + " --out " + bag + " --duration 40 --seed 3");
+    ok = g.code == 0 && s.code == 0;
+    log = g.output + s.output;
+  }
+  ~Fixture()
+  {
+    runCommand("rm -rf " + dir);
+  }
+};
+
+const Fixture& fixture()
+{
+  static Fixture f;
+  return f;
+}
+}  // namespace
+
+TEST(LocalizationExperimentTool, HelpExitsZero)
+{
+  const Result r = run("localization_experiment", "--help");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("--particles"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--mode"), std::string::npos) << r.output;
+}
+
+TEST(LocalizationExperimentTool, MissingMapIsBadInputNamingTheFile)
+{
+  const Result r = run("localization_experiment", "--map /nonexistent/map.yaml --scans /nonexistent/s.jsonl");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("/nonexistent/map.yaml"), std::string::npos) << r.output;
+}
+
+TEST(LocalizationExperimentTool, BagWithoutSideCarIsBadInputNamingTheSideCar)
+{
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.ok) << f.log;
+  const std::string lonely = f.dir + "/lonely.bag";
+  runCommand("cp " + f.bag + " " + lonely);
+  const Result r = run("localization_experiment", "--world " + f.world + " --bag " + lonely);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("lonely.scans.jsonl"), std::string::npos) << r.output;
+}
+
+TEST(LocalizationExperimentTool, UnknownModeAndScansWithoutPosesAreBadInput)
+{
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.ok) << f.log;
+  Result r = run("localization_experiment", "--world " + f.world + " --bag " + f.bag + " --mode amcl");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("amcl"), std::string::npos) << r.output;
+  // The same scans without their true poses: no ground truth, no experiment; no partial --json-out either.
+  const std::string no_pose = f.dir + "/no_pose.scans.jsonl";
+  runCommand("sed 's/\"pose\": \\[[^]]*\\]/\"pose\": null/' " + f.dir + "/run.scans.jsonl > " + no_pose);
+  const std::string out = f.dir + "/out.json";
+  r = run("localization_experiment", "--world " + f.world + " --scans " + no_pose + " --json-out " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("no_pose.scans.jsonl"), std::string::npos) << r.output;
+  EXPECT_FALSE(exists(out));
+}
+
+TEST(LocalizationExperimentTool, SmallRunReportsEveryMode)
+{
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.ok) << f.log;
+  const std::string out = f.dir + "/result.json";
+  const Result r = run("localization_experiment", "--world " + f.world + " --bag " + f.bag +
+                                                      " --mode semantic_laser,odometry --particles 2000 --runs 2 "
+                                                      "--json --json-out " +
+                                                      out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  nlohmann::json j;
+  std::ifstream in(out);
+  ASSERT_NO_THROW(j = nlohmann::json::parse(in));
+  EXPECT_EQ(j["runs"].get<int>(), 2);
+  EXPECT_EQ(j["particles"].get<int>(), 2000);
+  ASSERT_TRUE(j["modes"].contains("semantic_laser"));
+  ASSERT_TRUE(j["modes"].contains("odometry"));
+  for (const char* m : {"semantic_laser", "odometry"})
+  {
+    const auto& mode = j["modes"][m];
+    EXPECT_GE(mode["success_rate"].get<double>(), 0.0);
+    EXPECT_LE(mode["success_rate"].get<double>(), 1.0);
+    EXPECT_EQ(mode["runs"].size(), 2u);
+    EXPECT_GT(mode["runs"][0]["updates"].get<int>(), 10);
+    EXPECT_GT(mode["update_time_ms"]["median"].get<double>(), 0.0);
+  }
+  EXPECT_GT(j["path_length"].get<double>(), 5.0);
+}
+
+TEST(BenchLocalizationTool, HelpAndBadArguments)
+{
+  Result r = run("bench_localization", "--help");
+  EXPECT_EQ(r.code, 0) << r.output;
+  r = run("bench_localization", "--particles 0");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = run("bench_localization", "--frobnicate 3");
+  EXPECT_EQ(r.code, 2) << r.output;
+}

@@ -145,12 +145,24 @@ int main(int argc, char** argv)
         const LocalizerUpdate u = loc.update(Pose2D{0.2, 0.0, 0.0}, &scan, Pose2D{}, &z, r, true);
         if (r >= 2)
           times[std::string(set) + "/" + toString(m)].push_back(u.seconds);
+        if (m == LocalizationMode::LASER)
+        {
+          // MRPT's prediction + normalisation + resampling with a neutral observation: laser mode without a scan.
+          if (std::strcmp(set, "global") == 0)
+            loc.resetUniformFreeSpace();
+          else
+            loc.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+          const LocalizerUpdate p = loc.update(Pose2D{0.2, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, r, true);
+          if (r >= 2)
+            times[std::string(set) + "/prediction"].push_back(p.seconds);
+        }
       }
   std::printf(
       "One PF update, %zu particles, 360-beam scan (every %zu-th beam in the likelihood field), "
       "median of %d\n",
       particles, decimation, reps);
-  std::printf("%-10s %16s %16s %16s %14s\n", "set", "laser ms", "semantic+laser", "semantic ms", "sem+las/laser");
+  std::printf("%-10s %12s %16s %12s %14s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms",
+              "sem+las/laser", "no-obs update ms");
   std::string json = "{\n  \"particles\": " + std::to_string(particles) +
                      ",\n  \"decimation\": " + std::to_string(decimation) + ",\n  \"reps\": " + std::to_string(reps) +
                      ",\n  \"sets\": {";
@@ -160,12 +172,13 @@ int main(int argc, char** argv)
     const double l = 1e3 * median(times[std::string(set) + "/laser"]);
     const double sl = 1e3 * median(times[std::string(set) + "/semantic_laser"]);
     const double s = 1e3 * median(times[std::string(set) + "/semantic"]);
-    std::printf("%-10s %16.3f %16.3f %16.3f %14.3f\n", set, l, sl, s, sl / l);
-    char buf[512];
+    const double p = 1e3 * median(times[std::string(set) + "/prediction"]);
+    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f\n", set, l, sl, s, sl / l, p);
+    char buf[640];
     std::snprintf(buf, sizeof(buf),
                   "%s\n    \"%s\": {\"laser_ms\": %.4f, \"semantic_laser_ms\": %.4f, \"semantic_ms\": %.4f, "
-                  "\"ratio_semantic_laser_to_laser\": %.4f}",
-                  first ? "" : ",", set, l, sl, s, sl / l);
+                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f}",
+                  first ? "" : ",", set, l, sl, s, sl / l, p);
     json += buf;
     first = false;
   }

@@ -363,9 +363,12 @@ double CSemanticGridMap2D::logLikelihoodAt(const CObservationPlaceClass& z, doub
   if (likelihoodOptions.occupancy_prior)
   {
     // Rottmann et al.: "we weight the particles inversely proportional to the occupancy probability at x_t";
-    // MRPT grids store P(free) = 1 - P(occupied) (mrpt_extension.md, section 5).
-    const double floor_p = std::max(likelihoodOptions.occupancy_prior_floor, 1e-300);
-    ll += std::log(std::max(floor_p, static_cast<double>(p_free)));
+    // MRPT grids store P(free) = 1 - P(occupied) (mrpt_extension.md, section 5). log(1) = 0 skips the log.
+    if (p_free < 1.0)
+    {
+      const double floor_p = std::max(likelihoodOptions.occupancy_prior_floor, 1e-300);
+      ll += std::log(std::max(floor_p, static_cast<double>(p_free)));
+    }
   }
   return std::isfinite(ll) ? ll : MIN_LOG_LIKELIHOOD;
 }

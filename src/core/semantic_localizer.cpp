@@ -286,7 +286,7 @@ bool SemanticLocalizer::Impl::build(const OccupancyClassGrid& g, const PlaceObse
     }
   semantic->likelihoodOptions.epsilon = config.semantic_epsilon;
   semantic->likelihoodOptions.alpha = config.semantic_alpha;
-  semantic->likelihoodOptions.occupancy_prior = config.occupancy_prior;
+  semantic->likelihoodOptions.occupancy_prior = config.occupancy_prior && config.mode != LocalizationMode::LASER;
   semantic->likelihoodOptions.occupancy_prior_floor = config.occupancy_prior_floor;
   semantic->likelihoodOptions.confusion = model.confusion;
 
@@ -492,7 +492,8 @@ LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, cons
     obs->sensorPose = mrpt::poses::CPose3D(laser_pose.x, laser_pose.y, 0.0, yaw, 0.0, 0.0);
     sf.insert(obs);
   }
-  if (mode != LocalizationMode::LASER)
+  // Always one place observation: MRPT skips the whole step (prediction included) on an empty sensory frame. In
+  // LASER mode it carries no class information and the prior is off, so it scores 0.
   {
     auto z = std::make_shared<CObservationPlaceClass>();
     if (use_place && place && place->valid(s.model.classes.size()))

@@ -304,6 +304,22 @@ TEST(SemanticLocalizer, UpdatesOnlyAfterEnoughMotion)
   EXPECT_TRUE(loc.converged());
 }
 
+TEST(SemanticLocalizer, LaserModeWithoutScanStillPredicts)
+{
+  const LabelledMap map = twoHalves();
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::LASER;
+  c.particles = 500;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({ "a", "b" }, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{ 5.0, 5.0, 1.5707963 }, { 0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001 });
+  EXPECT_TRUE(loc.update(Pose2D{ 0.5, 0.0, 0.0 }, nullptr, Pose2D{}, nullptr, 1.0).updated);
+  // Heading +90 deg: 0.5 m forward is +y in the map.
+  EXPECT_NEAR(loc.meanPose().x, 5.0, 0.05);
+  EXPECT_NEAR(loc.meanPose().y, 5.5, 0.05);
+}
+
 TEST(SemanticLocalizer, ResetGaussianHasTheRequestedMoments)
 {
   const LabelledMap map = twoHalves();

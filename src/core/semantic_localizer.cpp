@@ -448,15 +448,18 @@ LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, cons
     return result;
 
   const auto t0 = std::chrono::steady_clock::now();
-  // Prediction: MRPT's Thrun (probabilistic robotics) odometry model.
+  // Prediction: MRPT's Gaussian odometry model (CActionRobotMovement2D::mmGaussian). MRPT 2.5.8's particle filter
+  // draws the increments through CPoseRandomSampler, which gives every particle the same increment for the
+  // particle-based Thrun model (measured: zero spread), so the Gaussian model is used; std_xy = min + a1 trans +
+  // a2 |rot|, std_phi = min + a3 trans + a4 |rot|, with amcl's roles of the four alphas.
   mrpt::obs::CActionRobotMovement2D::TMotionModelOptions mm;
-  mm.modelSelection = mrpt::obs::CActionRobotMovement2D::mmThrun;
-  mm.thrunModel.alfa1_rot_rot = static_cast<float>(s.config.odom_alpha1);
-  mm.thrunModel.alfa2_rot_trans = static_cast<float>(s.config.odom_alpha2);
-  mm.thrunModel.alfa3_trans_trans = static_cast<float>(s.config.odom_alpha3);
-  mm.thrunModel.alfa4_trans_rot = static_cast<float>(s.config.odom_alpha4);
-  mm.thrunModel.additional_std_XY = static_cast<float>(s.config.odom_additional_std_xy);
-  mm.thrunModel.additional_std_phi = static_cast<float>(s.config.odom_additional_std_phi);
+  mm.modelSelection = mrpt::obs::CActionRobotMovement2D::mmGaussian;
+  mm.gaussianModel.a1 = s.config.odom_alpha3;  // translation noise from translation (m/m)
+  mm.gaussianModel.a2 = s.config.odom_alpha4;  // translation noise from rotation (m/rad)
+  mm.gaussianModel.a3 = s.config.odom_alpha2;  // rotation noise from translation (rad/m)
+  mm.gaussianModel.a4 = s.config.odom_alpha1;  // rotation noise from rotation (rad/rad)
+  mm.gaussianModel.minStdXY = s.config.odom_additional_std_xy;
+  mm.gaussianModel.minStdPHI = s.config.odom_additional_std_phi;
   mrpt::obs::CActionRobotMovement2D move;
   move.computeFromOdometry(s.accumulated, mm);
   mrpt::obs::CActionCollection actions;

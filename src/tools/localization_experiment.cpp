@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -118,6 +119,7 @@ int main(int argc, char** argv)
   args.option("max-scans", "N", "use only the first N scans (0 = all)", "0");
   args.option("json-out", "F", "also write the JSON result to F");
   args.flag("json", "print one JSON object instead of the table");
+  args.flag("tracking", "start from N(true start pose, 0.3 m, 10 deg) instead of uniform (pose tracking check)");
   args.flag("no-occupancy-prior", "leave out p(x | m) (the paper's inverse-occupancy weighting)");
   args.flag("soft-observations", "--labels classifier: use the probabilities instead of the hard label");
   int code = 0;
@@ -312,6 +314,7 @@ int main(int argc, char** argv)
   out["alpha"] = alpha;
   out["epsilon"] = epsilon;
   out["update_min_d"] = min_d;
+  out["start"] = args.has("tracking") ? "gaussian around the true start pose" : "uniform over free space";
   out["tolerance"] = {{"xy", max_err}, {"theta_deg", max_err_deg}};
   double path_length = 0.0;
   for (std::size_t i = 1; i < seq.entries.size(); ++i)
@@ -330,7 +333,14 @@ int main(int argc, char** argv)
       SemanticLocalizer loc;
       if (!loc.init(map, obs_model, cfg, &error, loc_class_map))
         return bad(map_path + ": " + error);
-      loc.resetUniformFreeSpace();
+      if (args.has("tracking"))
+      {
+        const PoseArray& p0 = *seq.entries.front().pose;
+        const double sd = 10.0 * PI / 180.0;
+        loc.resetGaussian(Pose2D{p0[0], p0[1], p0[2]}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, sd * sd});
+      }
+      else
+        loc.resetUniformFreeSpace();
       // The same simulated labels for every mode of a seed.
       std::mt19937_64 label_rng(static_cast<uint64_t>(seed + r) * 7919u + 17u);
       std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -379,6 +389,11 @@ int main(int argc, char** argv)
         err_xy.push_back(std::hypot(m.x - (*e.pose)[0], m.y - (*e.pose)[1]));
         err_th.push_back(std::abs(wrap(m.theta - (*e.pose)[2])));
         dist_at.push_back(dist);
+        if (std::getenv("LOC_DEBUG"))
+          std::cerr << "u " << err_xy.size() << " t " << e.t << " truth " << (*e.pose)[0] << " " << (*e.pose)[1] << " "
+                    << (*e.pose)[2] << " mean " << m.x << " " << m.y << " " << m.theta << " err " << err_xy.back()
+                    << " std " << std::sqrt(loc.covariance()[0]) << " " << std::sqrt(loc.covariance()[4]) << " "
+                    << std::sqrt(loc.covariance()[8]) << " n " << up.particles << "\n";
       }
       rr.updates = err_xy.size();
       rr.distance_total = dist;

@@ -102,13 +102,15 @@ struct SemanticLocalizerConfig
   double kld_delta = 0.01;                                    ///< KLD_delta (amcl: 1 - kld_z, kld_z 0.99)
   double resample_ess = 0.5;  ///< resample when ESS < this fraction (BETA), fixed-size filter only
 
-  // Motion model (MRPT Thrun model, same meaning as amcl's diff-drive alphas).
-  double odom_alpha1 = 0.05;              ///< rotation noise from rotation
-  double odom_alpha2 = 0.001;             ///< rotation noise from translation (rad/m)
-  double odom_alpha3 = 0.05;              ///< translation noise from translation
-  double odom_alpha4 = 0.001;             ///< translation noise from rotation (m/rad)
-  double odom_additional_std_xy = 0.01;   ///< m per update
-  double odom_additional_std_phi = 0.01;  ///< rad per update
+  // Motion model: MRPT's Gaussian odometry model, standard deviations per update (amcl's roles of the alphas):
+  // std_xy = odom_additional_std_xy + odom_alpha3 trans + odom_alpha4 |rot|,
+  // std_theta = odom_additional_std_phi + odom_alpha2 trans + odom_alpha1 |rot|.
+  double odom_alpha1 = 0.1;                ///< rotation noise from rotation (rad/rad)
+  double odom_alpha2 = 0.05;               ///< rotation noise from translation (rad/m)
+  double odom_alpha3 = 0.1;                ///< translation noise from translation (m/m)
+  double odom_alpha4 = 0.02;               ///< translation noise from rotation (m/rad)
+  double odom_additional_std_xy = 0.02;    ///< m per update
+  double odom_additional_std_phi = 0.01;   ///< rad per update
 
   // Likelihood-field laser model (MRPT lmLikelihoodField_Thrun).
   double laser_sigma_hit = 0.2;       ///< m (LF_stdHit)

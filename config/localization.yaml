@@ -57,14 +57,16 @@ resample_ess: 0.5
 update_min_d: 0.2
 update_min_a: 0.5236
 
-# Motion model (MRPT's Thrun sample model; the same meaning as amcl's diff-drive odom_alpha1..4: rotation noise
-# from rotation, rotation from translation, translation from translation, translation from rotation) plus a
-# constant noise per step. Units: none, rad/m, none, m/rad; m, rad. Defaults: 0.05, 0.001, 0.05, 0.001; 0.01, 0.01
-odom_alpha1: 0.05
-odom_alpha2: 0.001
-odom_alpha3: 0.05
-odom_alpha4: 0.001
-odom_std_xy: 0.01
+# Motion model: MRPT's Gaussian odometry model with amcl's roles of the alphas, standard deviations per filter
+# step: std_xy = odom_std_xy + odom_alpha3 * translation + odom_alpha4 * |rotation|,
+# std_yaw = odom_std_a + odom_alpha2 * translation + odom_alpha1 * |rotation| (MRPT 2.5.8's Thrun sample model
+# gives every particle the same increment, so it is not used).
+# Units: rad/rad, rad/m, m/m, m/rad; m, rad. Defaults: 0.1, 0.05, 0.1, 0.02; 0.02, 0.01
+odom_alpha1: 0.1
+odom_alpha2: 0.05
+odom_alpha3: 0.1
+odom_alpha4: 0.02
+odom_std_xy: 0.02
 odom_std_a: 0.01
 
 # Likelihood-field laser model (MRPT lmLikelihoodField_Thrun; amcl's names): hit std, mixture weights, longest

@@ -54,6 +54,7 @@ public:
     std::lock_guard<std::mutex> lock(mutex_);
     last_pose_ = msg;
     ++poses_;
+    estimates_.push_back(msg);
   }
   void cloud(const geometry_msgs::PoseArray::ConstPtr& msg)
   {
@@ -84,6 +85,10 @@ public:
   bool truthAt(double t, Pose* out)
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    return truthAtLocked(t, out);
+  }
+  bool truthAtLocked(double t, Pose* out) const
+  {
     auto it = truth_.lower_bound(t);
     double best = 1e9;
     for (auto c : {it, it == truth_.begin() ? it : std::prev(it)})
@@ -103,6 +108,7 @@ public:
   geometry_msgs::PoseWithCovarianceStamped::ConstPtr last_pose_;
   std::size_t poses_ = 0;
   std::vector<geometry_msgs::PoseArray::ConstPtr> clouds_;
+  std::vector<geometry_msgs::PoseWithCovarianceStamped::ConstPtr> estimates_;  ///< every amcl_pose, in order
   std::map<std::string, std::string> values_;
   std::string summary_;
   double max_update_ms_ = 0.0;
@@ -268,6 +274,46 @@ TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
   }
 
   std::lock_guard<std::mutex> lock(c.mutex_);
+  // Convergence (issue 5's criterion): the first amcl_pose after which every estimate stays within the tolerances;
+  // the distance the robot travelled (ground truth) until then.
+  std::size_t converged_at = c.estimates_.size();
+  for (std::size_t i = c.estimates_.size(); i-- > 0;)
+  {
+    const auto& e = *c.estimates_[i];
+    Pose g;
+    if (!c.truthAtLocked(e.header.stamp.toSec(), &g))
+    {
+      continue;  // before the bag (the initial or the global_localization estimate)
+    }
+    const double exy = std::hypot(e.pose.pose.position.x - g.x, e.pose.pose.position.y - g.y);
+    const double eyaw = std::abs(std::remainder(yawOf(e.pose.pose.orientation) - g.yaw, 2.0 * M_PI));
+    if (exy > max_xy || eyaw > max_yaw)
+    {
+      break;
+    }
+    converged_at = i;
+  }
+  ASSERT_LT(converged_at, c.estimates_.size()) << "the last amcl_pose is not within the tolerances";
+  const double t_converged = c.estimates_[converged_at]->header.stamp.toSec();
+  double travelled = 0.0;
+  const Pose* previous = nullptr;
+  for (const auto& kv : c.truth_)
+  {
+    if (kv.first > t_converged)
+    {
+      break;
+    }
+    if (previous != nullptr)
+    {
+      travelled += std::hypot(kv.second.x - previous->x, kv.second.y - previous->y);
+    }
+    previous = &kv.second;
+  }
+  std::printf(
+      "within %.2f m / %.1f deg from amcl_pose %zu of %zu on (t = %.2f s, %.2f m travelled since the start of "
+      "the bag)\n",
+      max_xy, max_yaw * 180.0 / M_PI, converged_at + 1, c.estimates_.size(), t_converged - c.truth_.begin()->first,
+      travelled);
   ASSERT_FALSE(c.values_.empty()) << "no localization diagnostics";
   std::printf("diagnostics: %s; steps %s; update time median %s ms, p90 %s ms, max %.2f ms; particles %s\n",
               c.summary_.c_str(), c.values_["filter steps (total)"].c_str(),

@@ -189,14 +189,20 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_localization_tools localization_experiment bench_localization generate_world simulate_run)
 endif()
 # -- localization nodelet (loc-ros)
+# ROS-free: amcl-style clusters of the particle set (the pose the nodelet reports), own small shared library.
+add_library(${PROJECT_NAME}_pose_clusters SHARED
+  src/core/pose_clusters.cpp
+)
+target_include_directories(${PROJECT_NAME}_pose_clusters PUBLIC include)
+set_target_properties(${PROJECT_NAME}_pose_clusters PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 # semantic_places/SemanticLocalization (amcl-compatible ROS interface over the SemanticLocalizer facade) in its own
 # nodelet library, so a manager that loads only the classifier never loads MRPT; and the node of the same class.
 add_library(${PROJECT_NAME}_localization_nodelets
   src/nodelets/semantic_localization_nodelet.cpp
 )
 target_include_directories(${PROJECT_NAME}_localization_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_localization ${PROJECT_NAME}_core
-  ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_localization ${PROJECT_NAME}_pose_clusters
+  ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_localization_nodelets ${catkin_EXPORTED_TARGETS}
   ${PROJECT_NAME}_generate_messages_cpp)
 set_target_properties(${PROJECT_NAME}_localization_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
@@ -204,7 +210,7 @@ add_executable(semantic_localization_node src/nodes/semantic_localization_node.c
 target_include_directories(semantic_localization_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(semantic_localization_node ${catkin_LIBRARIES})
 add_dependencies(semantic_localization_node ${PROJECT_NAME}_localization_nodelets)
-install(TARGETS ${PROJECT_NAME}_localization_nodelets
+install(TARGETS ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_pose_clusters
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -216,6 +222,8 @@ if(CATKIN_ENABLE_TESTING)
   # The package's own testing section below finds rostest again (a harmless duplicate; catkin_lint would flag it).
   #catkin_lint: ignore duplicate_find
   find_package(rostest REQUIRED)
+  catkin_add_gtest(test_pose_clusters test/unit/test_pose_clusters.cpp)
+  target_link_libraries(test_pose_clusters ${PROJECT_NAME}_pose_clusters GTest::gtest_main)
   # Classifier + localizer on the shipped bag test/data/sim_run.bag in its building (test/data/sim_world: written by
   # `generate_world --seed 1`, the world of dev/make_test_data.sh): tracking from the initial pose, and global
   # localization after the global_localization service call; both check the final map -> base_link against the

@@ -23,6 +23,14 @@ place_input: label
 # Unit: s. Finite and > 0. Default: 0.5
 place_max_age: 0.5
 
+# The pose reported on amcl_pose and used for map -> odom: cluster (amcl: the weighted mean of the heaviest cluster
+# of particles, bins of cluster_xy x cluster_xy x cluster_a that touch form a cluster; stays on one mode of a
+# multimodal cloud) or mean (of all particles). Default: cluster
+pose_estimate: cluster
+# Unit: m, rad. Finite and > 0 (cluster_a <= 2 pi). Defaults (amcl's): 0.5, 0.1745 (10 deg)
+cluster_xy: 0.5
+cluster_a: 0.1745
+
 # Semantic term of Eq. 5, per filter step: log-likelihood semantic_alpha * log(eps + (1 - eps) P(z | place(x))).
 # alpha < 1 tempers autocorrelated classifications; eps is the floor that keeps a particle alive through one
 # misclassification. Unit: none. alpha in (0, 1], eps in [0, 1). Defaults: 1.0, 0.1

@@ -17,6 +17,7 @@
 #include <semantic_places/core/class_map.h>
 #include <semantic_places/core/labelled_map.h>
 #include <semantic_places/core/place_model.h>
+#include <semantic_places/core/pose_clusters.h>
 #include <semantic_places/core/semantic_localizer.h>
 #include <semantic_places/ros/scan_conversion.h>
 #include <sensor_msgs/LaserScan.h>
@@ -118,9 +119,11 @@ private:
   bool laserPose(const std::string& frame, Pose2D* pose);
   /// The newest place observation for a scan at stamp (in the model's class order); nullptr when none is usable.
   const PlaceObservation* placeFor(const ros::Time& stamp);
-  /// Publishes amcl_pose and particlecloud from the filter, stamped stamp.
+  /// The pose to report: the mean of the heaviest particle cluster (amcl) or of all particles, into estimate_.
+  void computeEstimate();
+  /// Publishes amcl_pose (estimate_) and particlecloud, stamped stamp; call computeEstimate() first.
   void publishEstimate(const ros::Time& stamp);
-  /// Recomputes map -> odom from the filter's pose and the odom pose of the last step.
+  /// Recomputes map -> odom from estimate_ and the odom pose of the last step; call computeEstimate() first.
   void updateMapToOdom();
   /// Sends map -> odom stamped stamp + ~transform_tolerance (when ~tf_broadcast and known).
   void sendMapToOdom(const ros::Time& stamp);
@@ -142,6 +145,13 @@ private:
   Pose2D initial_pose_;
   std::array<double, 9> initial_cov_{};
   std::string place_input_ = "label";
+  bool cluster_estimate_ = true;  ///< ~pose_estimate cluster (amcl) or mean
+  double cluster_xy_ = 0.5;
+  double cluster_a_ = 10.0 * M_PI / 180.0;
+  Pose2D estimate_;                       ///< the pose reported (amcl_pose, map -> odom)
+  std::array<double, 9> estimate_cov_{};  ///< its covariance
+  std::size_t clusters_ = 0;
+  double best_cluster_weight_ = 0.0;
   double place_max_age_ = 0.5;
 
   // Odometry and map -> odom.
@@ -188,6 +198,8 @@ private:
   double window_max_ms_ = 0.0;
   std::size_t window_steps_ = 0;
   double window_sum_ms_ = 0.0;
+  double window_total_ms_ = 0.0;  ///< whole scan callbacks with a step
+  double window_total_max_ms_ = 0.0;
 };
 
 void SemanticLocalizationNodelet::onInit()
@@ -293,6 +305,7 @@ void SemanticLocalizationNodelet::onInit()
   std::lock_guard<std::mutex> lock(mutex_);
   if (filter_ready_)
   {
+    computeEstimate();
     publishEstimate(ros::Time::now());  // amcl_pose exists from the start (latched)
   }
   NODELET_INFO("mode %s, %zu particles%s, frames %s -> %s -> %s, place input '%s'", toString(config_.mode).c_str(),
@@ -433,6 +446,24 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
   }
   initial_cov_ = {cov_xx, 0.0, 0.0, 0.0, cov_yy, 0.0, 0.0, 0.0, cov_aa};
 
+  std::string pose_estimate = "cluster";
+  pnh.param<std::string>("pose_estimate", pose_estimate, pose_estimate);
+  if (pose_estimate != "cluster" && pose_estimate != "mean")
+  {
+    return fatal("pose_estimate", "'" + pose_estimate + "' is not one of cluster, mean");
+  }
+  cluster_estimate_ = pose_estimate == "cluster";
+  getDouble("cluster_xy", &cluster_xy_);
+  getDouble("cluster_a", &cluster_a_);
+  if (!(std::isfinite(cluster_xy_) && cluster_xy_ > 0.0))
+  {
+    return fatal("cluster_xy", "must be a finite size > 0 m, got " + std::to_string(cluster_xy_));
+  }
+  if (!(std::isfinite(cluster_a_) && cluster_a_ > 0.0 && cluster_a_ <= 2.0 * M_PI))
+  {
+    return fatal("cluster_a", "must be in (0, 2 pi] rad, got " + std::to_string(cluster_a_));
+  }
+
   pnh.param<std::string>("place_input", place_input_, place_input_);
   if (place_input_ != "label" && place_input_ != "probabilities" && place_input_ != "filtered")
   {
@@ -551,6 +582,7 @@ void SemanticLocalizationNodelet::mapCb(const nav_msgs::OccupancyGrid::ConstPtr&
   }
   NODELET_INFO("map %u x %u cells of %.3f m received: filter started", msg->info.width, msg->info.height,
                msg->info.resolution);
+  computeEstimate();
   publishEstimate(msg->header.stamp.isZero() ? ros::Time::now() : msg->header.stamp);
 }
 
@@ -652,6 +684,7 @@ const PlaceObservation* SemanticLocalizationNodelet::placeFor(const ros::Time& s
 
 void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
+  const ros::WallTime start = ros::WallTime::now();
   std::lock_guard<std::mutex> lock(mutex_);
   ++scans_;
   if (!filter_ready_)
@@ -713,12 +746,18 @@ void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr&
     window_sum_ms_ += ms;
     ++window_steps_;
     step_odom_ = odom;
+    computeEstimate();
     updateMapToOdom();
     publishEstimate(msg->header.stamp);
+    // Scan in -> amcl_pose, particlecloud out: the filter step plus tf lookups, clustering and messages.
+    const double total_ms = (ros::WallTime::now() - start).toSec() * 1000.0;
+    window_total_ms_ += total_ms;
+    window_total_max_ms_ = std::max(window_total_max_ms_, total_ms);
   }
   else if (!have_map_to_odom_)
   {
     step_odom_ = odom;
+    computeEstimate();
     updateMapToOdom();
   }
   sendMapToOdom(msg->header.stamp);  // re-sent on every scan, updated or not
@@ -727,7 +766,7 @@ void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr&
 void SemanticLocalizationNodelet::updateMapToOdom()
 {
   // map -> odom = (map -> base) (+) (-) (odom -> base), both at the time of the last step (REP 105).
-  map_to_odom_ = compose(localizer_.meanPose(), inverse(step_odom_));
+  map_to_odom_ = compose(estimate_, inverse(step_odom_));
   have_map_to_odom_ = finitePose(map_to_odom_);
 }
 
@@ -747,10 +786,30 @@ void SemanticLocalizationNodelet::sendMapToOdom(const ros::Time& stamp)
   tf_broadcaster_->sendTransform(t);
 }
 
+void SemanticLocalizationNodelet::computeEstimate()
+{
+  estimate_ = localizer_.meanPose();
+  estimate_cov_ = localizer_.covariance();
+  clusters_ = 0;
+  best_cluster_weight_ = 0.0;
+  if (cluster_estimate_)
+  {
+    const std::vector<PoseCluster> clusters =
+        clusterPoses(localizer_.particlePoses(), localizer_.particleWeights(), cluster_xy_, cluster_a_);
+    clusters_ = clusters.size();
+    if (!clusters.empty())
+    {
+      estimate_ = clusters.front().mean;
+      estimate_cov_ = clusters.front().covariance;
+      best_cluster_weight_ = clusters.front().weight;
+    }
+  }
+}
+
 void SemanticLocalizationNodelet::publishEstimate(const ros::Time& stamp)
 {
-  const Pose2D mean = localizer_.meanPose();
-  const std::array<double, 9> cov = localizer_.covariance();
+  const Pose2D mean = estimate_;
+  const std::array<double, 9> cov = estimate_cov_;
   auto pose = boost::make_shared<geometry_msgs::PoseWithCovarianceStamped>();
   pose->header.stamp = stamp;
   pose->header.frame_id = global_frame_;
@@ -817,6 +876,7 @@ void SemanticLocalizationNodelet::initialPoseCb(const geometry_msgs::PoseWithCov
   force_update_ = true;
   NODELET_INFO("initialpose (%.3f, %.3f, %.3f): %zu particles drawn around it", mean.x, mean.y, mean.theta,
                localizer_.particleCount());
+  computeEstimate();
   if (have_odom_)
   {
     step_odom_ = last_odom_;
@@ -845,6 +905,7 @@ bool SemanticLocalizationNodelet::globalLocalizationCb(std_srvs::Empty::Request&
   }
   force_update_ = true;
   NODELET_INFO("global_localization: %zu particles uniform over the free space", localizer_.particleCount());
+  computeEstimate();
   publishEstimate(ros::Time::now());
   return true;
 }
@@ -886,12 +947,18 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
     stat.add("std yaw (rad)", std::sqrt(std::max(0.0, cov[8])));
   }
   stat.add("mode", toString(config_.mode));
+  stat.add("pose estimate", cluster_estimate_ ? "heaviest cluster" : "mean of all particles");
+  stat.add("clusters", clusters_);
+  stat.add("heaviest cluster weight", best_cluster_weight_);
   stat.add("scans (total)", scans_);
   stat.add("filter steps (total)", steps_);
   stat.add("filter steps with a place observation (total)", steps_with_place_);
   stat.add("steps since last report", window_steps_);
   stat.add("mean update time (ms)", window_steps_ > 0 ? window_sum_ms_ / static_cast<double>(window_steps_) : 0.0);
   stat.add("max update time (ms)", window_max_ms_);
+  stat.add("mean scan-to-pose time (ms)",
+           window_steps_ > 0 ? window_total_ms_ / static_cast<double>(window_steps_) : 0.0);
+  stat.add("max scan-to-pose time (ms)", window_total_max_ms_);
   stat.add("median update time, all steps (ms)", percentile(step_ms_, 0.5));
   stat.add("p90 update time, all steps (ms)", percentile(step_ms_, 0.9));
   stat.add("scans dropped without tf (total)", scans_dropped_ + scans_no_laser_tf_);
@@ -901,6 +968,8 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   window_steps_ = 0;
   window_sum_ms_ = 0.0;
   window_max_ms_ = 0.0;
+  window_total_ms_ = 0.0;
+  window_total_max_ms_ = 0.0;
 }
 
 }  // namespace semantic_places

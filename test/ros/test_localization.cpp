@@ -77,6 +77,14 @@ public:
         {
           max_update_ms_ = std::max(max_update_ms_, std::stod(kv.value));
         }
+        if (kv.key == "max scan-to-pose time (ms)")
+        {
+          max_total_ms_ = std::max(max_total_ms_, std::stod(kv.value));
+        }
+        if (kv.key == "mean scan-to-pose time (ms)" && std::stod(kv.value) > 0.0)
+        {
+          total_means_.push_back(std::stod(kv.value));
+        }
       }
       summary_ = status.message;
     }
@@ -112,6 +120,8 @@ public:
   std::map<std::string, std::string> values_;
   std::string summary_;
   double max_update_ms_ = 0.0;
+  double max_total_ms_ = 0.0;
+  std::vector<double> total_means_;  ///< mean scan-to-pose time of each report with steps
 };
 
 double spread(const geometry_msgs::PoseArray& cloud)
@@ -319,6 +329,10 @@ TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
               c.summary_.c_str(), c.values_["filter steps (total)"].c_str(),
               c.values_["median update time, all steps (ms)"].c_str(),
               c.values_["p90 update time, all steps (ms)"].c_str(), c.max_update_ms_, c.values_["particles"].c_str());
+  std::vector<double> means = c.total_means_;
+  std::sort(means.begin(), means.end());
+  std::printf("scan -> amcl_pose per step: median of the reports' means %.2f ms, max %.2f ms\n",
+              means.empty() ? 0.0 : means[means.size() / 2], c.max_total_ms_);
   EXPECT_GT(std::stod(c.values_["filter steps (total)"]), 10.0);
   EXPECT_LE(std::stod(c.values_["median update time, all steps (ms)"]), max_mean_update_ms);
   EXPECT_EQ(c.summary_, "converged");

@@ -175,11 +175,11 @@ target_link_libraries(localization_experiment ${PROJECT_NAME}_tool_common ${PROJ
   ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
 add_executable(bench_localization src/bench/bench_localization.cpp)
 target_link_libraries(bench_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_core)
-install(TARGETS localization_experiment bench_localization
+install(TARGETS bench_localization localization_experiment
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)
-  find_package(GTest REQUIRED)
+  # GTest::gtest_main: find_package(GTest) is in the package's test section below (targets resolve at generation).
   catkin_add_gtest(test_semantic_localization test/unit/test_semantic_localization.cpp)
   target_link_libraries(test_semantic_localization ${PROJECT_NAME}_localization GTest::gtest_main)
   catkin_add_gtest(test_localization_tools test/unit/test_localization_tools.cpp)

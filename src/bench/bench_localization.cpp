@@ -161,8 +161,8 @@ int main(int argc, char** argv)
       "One PF update, %zu particles, 360-beam scan (every %zu-th beam in the likelihood field), "
       "median of %d\n",
       particles, decimation, reps);
-  std::printf("%-10s %12s %16s %12s %14s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms",
-              "sem+las/laser", "no-obs update ms");
+  std::printf("%-10s %12s %16s %12s %14s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms", "sem+las/laser",
+              "no-obs update ms");
   std::string json = "{\n  \"particles\": " + std::to_string(particles) +
                      ",\n  \"decimation\": " + std::to_string(decimation) + ",\n  \"reps\": " + std::to_string(reps) +
                      ",\n  \"sets\": {";

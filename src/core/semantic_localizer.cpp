@@ -171,6 +171,8 @@ bool SemanticLocalizerConfig::validate(std::string* error) const
   for (int i = 0; i < 6; ++i)
     if (!non_negative(alphas[i]))
       return fail(alpha_names[i], "must be finite and >= 0");
+  if (!positive(laser_alpha) || laser_alpha > 1.0)
+    return fail("laser_alpha", "must be in (0, 1]");
   if (!positive(laser_sigma_hit))
     return fail("laser_sigma_hit", "must be > 0");
   if (!non_negative(laser_z_hit) || !non_negative(laser_z_random) || laser_z_hit + laser_z_random <= 0.0)
@@ -202,6 +204,40 @@ bool SemanticLocalizerConfig::validate(std::string* error) const
 
 // ------------------------------------------------------------------------------------------------------------------
 
+namespace
+{
+/**
+ * CMonteCarloLocalization2D with the per-particle hook scoring the two maps directly: the laser scan against the
+ * occupancy grid (MRPT's likelihood field) scaled by laser_alpha, every CObservationPlaceClass against the semantic
+ * grid. With laser_alpha = 1 this is exactly the sum CMultiMetricMap computes (mrpt_extension.md, section 1), the
+ * constant 1 of the base hook left out (it cancels in the normalisation).
+ */
+class SemanticMonteCarloLocalization2D : public mrpt::slam::CMonteCarloLocalization2D
+{
+public:
+  const mrpt::maps::COccupancyGridMap2D* grid = nullptr;
+  const CSemanticGridMap2D* semantic = nullptr;
+  double laser_alpha = 1.0;
+
+  double PF_SLAM_computeObservationLikelihoodForParticle(
+      const mrpt::bayes::CParticleFilter::TParticleFilterOptions& /*pf_options*/, const size_t /*index*/,
+      const mrpt::obs::CSensoryFrame& observation, const mrpt::poses::CPose3D& x) const override
+  {
+    double ll = 0.0;
+    for (const auto& obs : observation)
+    {
+      if (!obs)
+        continue;
+      if (IS_CLASS(*obs, CObservationPlaceClass))
+        ll += semantic->computeObservationLikelihood(*obs, x);
+      else
+        ll += laser_alpha * grid->computeObservationLikelihood(*obs, x);
+    }
+    return ll;
+  }
+};
+}  // namespace
+
 struct SemanticLocalizer::Impl
 {
   SemanticLocalizerConfig config;
@@ -210,7 +246,7 @@ struct SemanticLocalizer::Impl
   mrpt::maps::CMultiMetricMap::Ptr maps;
   mrpt::maps::COccupancyGridMap2D::Ptr grid;
   CSemanticGridMap2D::Ptr semantic;
-  mrpt::slam::CMonteCarloLocalization2D pdf;
+  SemanticMonteCarloLocalization2D pdf;
   mrpt::bayes::CParticleFilter pf;
   mrpt::poses::CPose2D accumulated;  ///< odometry since the last filter step
   double last_stamp = std::numeric_limits<double>::quiet_NaN();
@@ -313,6 +349,9 @@ void SemanticLocalizer::Impl::configure()
   rng.seed(config.seed);
   mrpt::random::getRandomGenerator().randomize(static_cast<uint32_t>(config.seed & 0xffffffffu));
   pdf.options.metricMap = maps;
+  pdf.grid = grid.get();
+  pdf.semantic = semantic.get();
+  pdf.laser_alpha = config.laser_alpha;
   auto& kld = pdf.options.KLD_params;
   kld.KLD_binSize_XY = config.kld_bin_xy;
   kld.KLD_binSize_PHI = config.kld_bin_phi;  // radians in the struct (the INI key KLD_binSize_PHI is in degrees)

@@ -5,7 +5,6 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -113,12 +112,16 @@ int main(int argc, char** argv)
   args.option("update-min-a", "DEG", "degrees of turn between filter updates", "30");
   args.option("laser-decimation", "N", "every n-th beam in the likelihood field", "10");
   args.option("laser-sigma", "M", "likelihood-field sigma_hit (m)", "0.2");
+  args.option("laser-alpha", "A", "laser tempering exponent in (0, 1] (1 = MRPT's likelihood field)", "1.0");
+  args.option("laser-max-corr", "M", "likelihood-field distance cap (m)", "0.3");
+  args.option("resample-ess", "F", "resample when ESS < F (fixed-size filter)", "0.5");
   args.option("laser-pose", "X,Y,YAW", "laser in the base frame (m, m, deg)", "0,0,0");
   args.option("max-error", "M", "position tolerance of success", "0.5");
   args.option("max-error-deg", "DEG", "heading tolerance of success", "15");
   args.option("max-scans", "N", "use only the first N scans (0 = all)", "0");
   args.option("json-out", "F", "also write the JSON result to F");
   args.flag("json", "print one JSON object instead of the table");
+  args.flag("trace", "print every filter update (truth, mean, error, std) to stderr");
   args.flag("tracking", "start from N(true start pose, 0.3 m, 10 deg) instead of uniform (pose tracking check)");
   args.flag("no-occupancy-prior", "leave out p(x | m) (the paper's inverse-occupancy weighting)");
   args.flag("soft-observations", "--labels classifier: use the probabilities instead of the hard label");
@@ -176,13 +179,16 @@ int main(int argc, char** argv)
   if (modes.empty())
     return bad("--mode: no mode given");
   long long particles = 0, runs = 0, seed = 0, decimation = 0, max_scans = 0;
-  double accuracy = 0, alpha = 0, epsilon = 0, min_d = 0, min_a_deg = 0, max_err = 0, max_err_deg = 0, sigma = 0;
+  double accuracy = 0, alpha = 0, epsilon = 0, min_d = 0, min_a_deg = 0, max_err = 0, max_err_deg = 0, sigma = 0,
+         max_corr = 0, resample_ess = 0, laser_alpha = 0;
   if (!args.getInt("particles", &particles) || !args.getInt("runs", &runs) || !args.getInt("seed", &seed) ||
       !args.getInt("laser-decimation", &decimation) || !args.getInt("max-scans", &max_scans) ||
       !args.getDouble("accuracy", &accuracy) || !args.getDouble("alpha", &alpha) ||
       !args.getDouble("epsilon", &epsilon) || !args.getDouble("update-min-d", &min_d) ||
       !args.getDouble("update-min-a", &min_a_deg) || !args.getDouble("max-error", &max_err) ||
-      !args.getDouble("max-error-deg", &max_err_deg) || !args.getDouble("laser-sigma", &sigma))
+      !args.getDouble("max-error-deg", &max_err_deg) || !args.getDouble("laser-sigma", &sigma) ||
+      !args.getDouble("laser-max-corr", &max_corr) || !args.getDouble("laser-alpha", &laser_alpha) ||
+      !args.getDouble("resample-ess", &resample_ess))
     return tools::EXIT_BAD_INPUT;
   if (particles < 1 || runs < 1 || decimation < 1 || max_scans < 0)
     return bad("--particles, --runs and --laser-decimation must be >= 1, --max-scans >= 0");
@@ -292,10 +298,14 @@ int main(int argc, char** argv)
   base.update_min_a = min_a_deg * PI / 180.0;
   base.laser_decimation = static_cast<std::size_t>(decimation);
   base.laser_sigma_hit = sigma;
+  base.laser_max_corr_dist = max_corr;
+  base.laser_alpha = laser_alpha;
+  base.resample_ess = resample_ess;
   base.occupancy_prior = !args.has("no-occupancy-prior");
   if (!base.validate(&error))
     return bad(error);
   const bool json = args.has("json");
+  const bool trace = args.has("trace");
   const double tol_theta = max_err_deg * PI / 180.0;
 
   nlohmann::json out;
@@ -314,6 +324,9 @@ int main(int argc, char** argv)
   out["alpha"] = alpha;
   out["epsilon"] = epsilon;
   out["update_min_d"] = min_d;
+  out["laser"] = {
+      {"sigma_hit", sigma}, {"max_corr_dist", max_corr}, {"decimation", decimation}, {"alpha", laser_alpha}};
+  out["resample_ess"] = resample_ess;
   out["start"] = args.has("tracking") ? "gaussian around the true start pose" : "uniform over free space";
   out["tolerance"] = {{"xy", max_err}, {"theta_deg", max_err_deg}};
   double path_length = 0.0;
@@ -389,7 +402,7 @@ int main(int argc, char** argv)
         err_xy.push_back(std::hypot(m.x - (*e.pose)[0], m.y - (*e.pose)[1]));
         err_th.push_back(std::abs(wrap(m.theta - (*e.pose)[2])));
         dist_at.push_back(dist);
-        if (std::getenv("LOC_DEBUG"))
+        if (trace)
           std::cerr << "u " << err_xy.size() << " t " << e.t << " truth " << (*e.pose)[0] << " " << (*e.pose)[1] << " "
                     << (*e.pose)[2] << " mean " << m.x << " " << m.y << " " << m.theta << " err " << err_xy.back()
                     << " std " << std::sqrt(loc.covariance()[0]) << " " << std::sqrt(loc.covariance()[4]) << " "

@@ -224,6 +224,10 @@ TEST(SemanticLocalizer, ConfigAndModelValidationNameTheField)
   c.semantic_alpha = 0.0;
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("semantic_alpha"), std::string::npos) << error;
+  c = SemanticLocalizerConfig();
+  c.laser_alpha = 1.5;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("laser_alpha"), std::string::npos) << error;
   PlaceObservationModel m = PlaceObservationModel::symmetric({"a", "b"}, 0.8);
   EXPECT_TRUE(m.validate(&error)) << error;
   m.confusion[1] = 0.5;
@@ -312,9 +316,9 @@ TEST(SemanticLocalizer, LaserModeWithoutScanStillPredicts)
   c.particles = 500;
   SemanticLocalizer loc;
   std::string error;
-  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({ "a", "b" }, 0.8), c, &error)) << error;
-  loc.resetGaussian(Pose2D{ 5.0, 5.0, 1.5707963 }, { 0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001 });
-  EXPECT_TRUE(loc.update(Pose2D{ 0.5, 0.0, 0.0 }, nullptr, Pose2D{}, nullptr, 1.0).updated);
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{5.0, 5.0, 1.5707963}, {0.01, 0, 0, 0, 0.01, 0, 0, 0, 0.001});
+  EXPECT_TRUE(loc.update(Pose2D{0.5, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, 1.0).updated);
   // Heading +90 deg: 0.5 m forward is +y in the map.
   EXPECT_NEAR(loc.meanPose().x, 5.0, 0.05);
   EXPECT_NEAR(loc.meanPose().y, 5.5, 0.05);
@@ -381,4 +385,43 @@ TEST(SemanticLocalizer, LaserModeRecoversAnOffsetPose)
   EXPECT_NEAR(m.x, tx, 0.1);
   EXPECT_NEAR(m.y, ty, 0.1);
   EXPECT_NEAR(m.theta, tt, 0.05);
+}
+
+// Laser tempering (laser_alpha < 1) keeps more of the cloud after one scan: a larger posterior spread.
+TEST(SemanticLocalizer, LaserTemperingFlattensTheLaserTerm)
+{
+  cv::Mat states(80, 120, CV_8UC1, cv::Scalar(static_cast<int>(CellState::FREE)));
+  states.row(0).setTo(static_cast<int>(CellState::OCCUPIED));
+  states.row(79).setTo(static_cast<int>(CellState::OCCUPIED));
+  states.col(0).setTo(static_cast<int>(CellState::OCCUPIED));
+  states.col(119).setTo(static_cast<int>(CellState::OCCUPIED));
+  cv::Mat labels(80, 120, CV_8UC1, cv::Scalar(1));
+  LabelledMap map;
+  std::string error;
+  ASSERT_TRUE(LabelledMap::create(states, labels, 0.05, 0.0, 0.0, 0.0, {{1, "room"}}, &map, &error)) << error;
+  ScanSimulatorConfig sc;
+  sc.max_range = 10.0;
+  ScanSimulator sim;
+  ASSERT_TRUE(sim.setup(map, sc, &error)) << error;
+  std::mt19937_64 rng(3);
+  LaserScan scan;
+  sim.simulate(3.0, 2.0, 0.2, &rng, &scan);
+  double spread[2] = {0.0, 0.0};
+  const double alphas[2] = {1.0, 0.2};
+  for (int k = 0; k < 2; ++k)
+  {
+    SemanticLocalizerConfig c;
+    c.mode = LocalizationMode::LASER;
+    c.particles = 3000;
+    c.laser_alpha = alphas[k];
+    c.resample_ess = 0.0;
+    c.seed = 11;
+    SemanticLocalizer loc;
+    ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"room", "corridor"}, 0.8), c, &error)) << error;
+    loc.resetGaussian(Pose2D{3.0, 2.0, 0.2}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+    loc.update(Pose2D{}, &scan, Pose2D{}, nullptr, 0.0, true);
+    const auto cov = loc.covariance();
+    spread[k] = cov[0] + cov[4];
+  }
+  EXPECT_GT(spread[1], 2.0 * spread[0]) << spread[0] << " vs " << spread[1];
 }

@@ -105,12 +105,12 @@ struct SemanticLocalizerConfig
   // Motion model: MRPT's Gaussian odometry model, standard deviations per update (amcl's roles of the alphas):
   // std_xy = odom_additional_std_xy + odom_alpha3 trans + odom_alpha4 |rot|,
   // std_theta = odom_additional_std_phi + odom_alpha2 trans + odom_alpha1 |rot|.
-  double odom_alpha1 = 0.1;                ///< rotation noise from rotation (rad/rad)
-  double odom_alpha2 = 0.05;               ///< rotation noise from translation (rad/m)
-  double odom_alpha3 = 0.1;                ///< translation noise from translation (m/m)
-  double odom_alpha4 = 0.02;               ///< translation noise from rotation (m/rad)
-  double odom_additional_std_xy = 0.02;    ///< m per update
-  double odom_additional_std_phi = 0.01;   ///< rad per update
+  double odom_alpha1 = 0.1;               ///< rotation noise from rotation (rad/rad)
+  double odom_alpha2 = 0.05;              ///< rotation noise from translation (rad/m)
+  double odom_alpha3 = 0.1;               ///< translation noise from translation (m/m)
+  double odom_alpha4 = 0.02;              ///< translation noise from rotation (m/rad)
+  double odom_additional_std_xy = 0.02;   ///< m per update
+  double odom_additional_std_phi = 0.01;  ///< rad per update
 
   // Likelihood-field laser model (MRPT lmLikelihoodField_Thrun).
   double laser_sigma_hit = 0.2;       ///< m (LF_stdHit)
@@ -119,6 +119,9 @@ struct SemanticLocalizerConfig
   double laser_max_range = 30.0;      ///< m (LF_maxRange)
   double laser_max_corr_dist = 0.3;   ///< m (LF_maxCorrsDistance)
   std::size_t laser_decimation = 10;  ///< use every n-th beam (LF_decimation)
+  /// Tempering exponent of the laser log-likelihood in (0, 1] (ours; 1 = MRPT's likelihood field unchanged). Below 1
+  /// the laser collapses a global particle cloud less early, which leaves the place observations time to act.
+  double laser_alpha = 1.0;
 
   // Semantic term (Eq. 5): log-likelihood alpha * log(eps + (1 - eps) p(z | xi)).
   double semantic_alpha = 1.0;    ///< tempering exponent in (0, 1]

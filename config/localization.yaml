@@ -86,6 +86,10 @@ laser_z_rand: 0.05
 laser_max_range: 30.0
 laser_likelihood_max_dist: 0.3
 laser_decimation: 10
+# Tempering exponent of the laser log-likelihood (ours; 1 = MRPT's likelihood field unchanged). Below 1 the laser
+# collapses a global particle cloud less early, leaving the place observations time to act. Unit: none. (0, 1].
+# Default: 1.0
+laser_alpha: 1.0
 
 # global_localization draws particles uniformly over the cells with P(free) >= free_threshold.
 # Unit: probability. Default: 0.7

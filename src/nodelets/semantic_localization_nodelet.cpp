@@ -376,6 +376,7 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
   getDouble("laser_z_rand", &config_.laser_z_random);
   getDouble("laser_max_range", &config_.laser_max_range);
   getDouble("laser_likelihood_max_dist", &config_.laser_max_corr_dist);
+  getDouble("laser_alpha", &config_.laser_alpha);
   int decimation = static_cast<int>(config_.laser_decimation);
   pnh.param("laser_decimation", decimation, decimation);
   if (decimation < 1)

@@ -157,6 +157,95 @@ endforeach()
 # =====================================================================================================================
 # Semantic particle-filter localization (issue 5): ROS-free MRPT extension library, nodelet library, tools, tests.
 # [localization begin]
+find_package(mrpt-slam REQUIRED)
+find_package(mrpt-maps REQUIRED)
+# ROS-free: MRPT extension (semantic grid map, place observation) and the SemanticLocalizer facade. A shared library
+# so the MRPT map registration (a static initialiser) is never dropped by the linker (mrpt_extension.md, section 7).
+add_library(${PROJECT_NAME}_localization SHARED
+  src/core/observation_place_class.cpp
+  src/core/semantic_grid_map.cpp
+  src/core/semantic_localizer.cpp
+)
+target_include_directories(${PROJECT_NAME}_localization PUBLIC include)
+# MRPT types appear in the public MRPT-extension headers (semantic_grid_map.h), so MRPT is linked PUBLIC.
+target_link_libraries(${PROJECT_NAME}_localization PUBLIC ${PROJECT_NAME}_core mrpt::slam mrpt::maps)
+set_target_properties(${PROJECT_NAME}_localization PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+install(TARGETS ${PROJECT_NAME}_localization
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+# Tool and benchmark (they link only the ROS-free libraries).
+add_executable(localization_experiment src/tools/localization_experiment.cpp)
+target_link_libraries(localization_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_localization
+  ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+add_executable(bench_localization src/bench/bench_localization.cpp)
+target_link_libraries(bench_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_core)
+install(TARGETS bench_localization localization_experiment
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  # GTest::gtest_main: find_package(GTest) is in the package's test section below (targets resolve at generation).
+  catkin_add_gtest(test_semantic_localization test/unit/test_semantic_localization.cpp)
+  target_link_libraries(test_semantic_localization ${PROJECT_NAME}_localization GTest::gtest_main)
+  catkin_add_gtest(test_localization_tools test/unit/test_localization_tools.cpp)
+  target_compile_definitions(test_localization_tools PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_localization_tools nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(test_localization_tools localization_experiment bench_localization generate_world simulate_run)
+endif()
+# -- localization nodelet (loc-ros)
+# ROS-free: amcl-style clusters of the particle set (the pose the nodelet reports), own small shared library.
+add_library(${PROJECT_NAME}_pose_clusters SHARED
+  src/core/pose_clusters.cpp
+)
+target_include_directories(${PROJECT_NAME}_pose_clusters PUBLIC include)
+set_target_properties(${PROJECT_NAME}_pose_clusters PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+# semantic_places/SemanticLocalization (amcl-compatible ROS interface over the SemanticLocalizer facade) in its own
+# nodelet library, so a manager that loads only the classifier never loads MRPT; and the node of the same class.
+add_library(${PROJECT_NAME}_localization_nodelets
+  src/nodelets/semantic_localization_nodelet.cpp
+)
+target_include_directories(${PROJECT_NAME}_localization_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_localization ${PROJECT_NAME}_pose_clusters
+  ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_localization_nodelets ${catkin_EXPORTED_TARGETS}
+  ${PROJECT_NAME}_generate_messages_cpp)
+set_target_properties(${PROJECT_NAME}_localization_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(semantic_localization_node src/nodes/semantic_localization_node.cpp)
+target_include_directories(semantic_localization_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(semantic_localization_node ${catkin_LIBRARIES})
+add_dependencies(semantic_localization_node ${PROJECT_NAME}_localization_nodelets)
+install(TARGETS ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_pose_clusters
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS semantic_localization_node
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  # The package's own testing section below finds rostest again (a harmless duplicate; catkin_lint would flag it).
+  #catkin_lint: ignore duplicate_find
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_pose_clusters test/unit/test_pose_clusters.cpp)
+  target_link_libraries(test_pose_clusters ${PROJECT_NAME}_pose_clusters GTest::gtest_main)
+  # Classifier + localizer on the shipped bag test/data/sim_run.bag in its building (test/data/sim_world: written by
+  # `generate_world --seed 1`, the world of dev/make_test_data.sh): tracking from the initial pose, and global
+  # localization after the global_localization service call; both check the final map -> base_link against the
+  # bag's ground truth. The tester is one gtest node with parameters.
+  add_rostest_gtest(test_localization test/rostest/localization_tracking.test test/ros/test_localization.cpp)
+  target_include_directories(test_localization SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_localization ${catkin_LIBRARIES})
+  add_dependencies(test_localization ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_localization_nodelets
+    ${PROJECT_NAME}_nodelets)
+  add_rostest(test/rostest/localization_global.test DEPENDENCIES test_localization)
+  # The node: amcl_pose, particlecloud and map with good parameters, a fatal stop (no amcl_pose) on a bad one.
+  add_rostest(test/rostest/localization_interface.test DEPENDENCIES semantic_localization_node)
+  # rviz with rviz/localization.rviz under Xvfb: the particle cloud is on the screenshot.
+  add_rostest(test/rostest/rviz_localization.test DEPENDENCIES ${PROJECT_NAME}_localization_nodelets
+    ${PROJECT_NAME}_nodelets)
+endif()
 # [localization end]
 
 # =====================================================================================================================

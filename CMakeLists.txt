@@ -18,6 +18,7 @@ find_package(catkin REQUIRED COMPONENTS
   image_geometry
   image_transport
   map_msgs
+  message_filters
   message_generation
   nav_msgs
   nodelet
@@ -59,12 +60,19 @@ generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 # Live-tunable parameters (cfg/*.cfg -> <pkg>/<Name>Config.h); before catkin_package().
 generate_dynamic_reconfigure_options(cfg/PlaceClassifier.cfg)
 
+# Test frameworks, found once for every area's tests below (gtest, rostest, roslaunch file checks).
+if(CATKIN_ENABLE_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+endif()
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure geometry_msgs image_geometry
-    image_transport map_msgs message_runtime nav_msgs nodelet pcl_conversions pluginlib rosbag roscpp rosgraph_msgs
-    sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_msgs tf2_ros visualization_msgs
+    image_transport map_msgs message_filters message_runtime nav_msgs nodelet pcl_conversions pluginlib rosbag roscpp
+    rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_geometry_msgs tf2_msgs tf2_ros visualization_msgs
 )
 
 # ---------------------------------------------------------------------------------------------------------------------
@@ -185,7 +193,6 @@ install(TARGETS bench_localization localization_experiment
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)
-  # GTest::gtest_main: find_package(GTest) is in the package's test section below (targets resolve at generation).
   catkin_add_gtest(test_semantic_localization test/unit/test_semantic_localization.cpp)
   target_link_libraries(test_semantic_localization ${PROJECT_NAME}_localization GTest::gtest_main)
   catkin_add_gtest(test_localization_tools test/unit/test_localization_tools.cpp)
@@ -225,9 +232,6 @@ install(TARGETS semantic_localization_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 if(CATKIN_ENABLE_TESTING)
-  # The package's own testing section below finds rostest again (a harmless duplicate; catkin_lint would flag it).
-  #catkin_lint: ignore duplicate_find
-  find_package(rostest REQUIRED)
   catkin_add_gtest(test_pose_clusters test/unit/test_pose_clusters.cpp)
   target_link_libraries(test_pose_clusters ${PROJECT_NAME}_pose_clusters GTest::gtest_main)
   # Classifier + localizer on the shipped bag test/data/sim_run.bag in its building (test/data/sim_world: written by
@@ -316,11 +320,6 @@ if(CATKIN_ENABLE_TESTING)
     COMMENT "Simulating the door detector's test run"
   )
   add_custom_target(${PROJECT_NAME}_door_test_bag DEPENDS ${DOOR_TEST_DIR}/run.bag)
-  # The package's find_package(rostest) comes later in this file; catkin_lint would call this one a duplicate.
-  if(NOT COMMAND add_rostest_gtest)
-    #catkin_lint: skip
-    find_package(rostest REQUIRED)
-  endif()
   add_rostest_gtest(test_door_detector_ros test/rostest/door_detection.test test/ros/test_door_detector.cpp)
   target_compile_definitions(test_door_detector_ros PRIVATE DOOR_TEST_BAG="${DOOR_TEST_DIR}/run.bag")
   target_include_directories(test_door_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -401,28 +400,16 @@ if(CATKIN_ENABLE_TESTING)
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   target_link_libraries(test_vision_tools GTest::gtest_main)
   add_dependencies(test_vision_tools bench_vision make_image_bag vision_experiment)
-  # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag. The rostest is registered as
-  # add_rostest() does (rostest-extras.cmake), because find_package(rostest) belongs to the common testing section
-  # below, after this block.
-  catkin_add_executable_with_gtest(test_object_detector_ros test/ros/test_object_detector.cpp)
+  # The nodelet on a bag of vtest.avi frames written at test time by make_image_bag.
+  add_rostest_gtest(test_object_detector_ros test/rostest/object_detection.test test/ros/test_object_detector.cpp)
   target_include_directories(test_object_detector_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_object_detector_ros ${catkin_LIBRARIES})
   target_compile_definitions(test_object_detector_ros PRIVATE
     MAKE_IMAGE_BAG="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/make_image_bag")
   add_dependencies(test_object_detector_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_vision_nodelets
     make_image_bag)
-  catkin_run_tests_target("rostest" "test_rostest_object_detection.test" "rostest-test_rostest_object_detection.xml"
-    COMMAND "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} \
---results-filename test_rostest_object_detection.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
-${PROJECT_SOURCE_DIR}/test/rostest/object_detection.test"
-    DEPENDENCIES test_object_detector_ros)
   # A laser + vision model in the PlaceClassifier node on the shipped bag (scans + /camera/objects), stock hztest.
-  catkin_run_tests_target("rostest" "test_rostest_vision_place_classification.test"
-    "rostest-test_rostest_vision_place_classification.xml"
-    COMMAND "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} \
---results-filename test_rostest_vision_place_classification.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" \
-${PROJECT_SOURCE_DIR}/test/rostest/vision_place_classification.test"
-    DEPENDENCIES place_classifier_node)
+  add_rostest(test/rostest/vision_place_classification.test DEPENDENCIES place_classifier_node)
 endif()
 # [vision end]
 
@@ -521,9 +508,6 @@ if(CATKIN_ENABLE_TESTING)
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   target_link_libraries(test_fusion_tools ${PROJECT_NAME}_fusion nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(test_fusion_tools ${SEMANTIC_PLACES_FUSION_TOOLS})
-  # rostest is found again further down (the package's own tests); the second find is harmless.
-  #catkin_lint: ignore duplicate_find
-  find_package(rostest REQUIRED)
   # The nodelet on the shipped bag (world seed 1 regenerated by world_map_publisher): layers, updates, labels, services.
   add_rostest_gtest(test_semantic_fusion test/rostest/semantic_fusion.test test/ros/test_semantic_fusion.cpp)
   target_include_directories(test_semantic_fusion SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -571,7 +555,6 @@ install(FILES nodelet_plugins.xml
 
 # ---------------------------------------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
-  find_package(GTest REQUIRED)
   set(SEMANTIC_PLACES_UNIT_TESTS
     test_adaboost
     test_class_map
@@ -594,7 +577,6 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} ${PROJECT_NAME}_core yaml-cpp nlohmann_json::nlohmann_json GTest::gtest_main)
   endforeach()
-  find_package(rostest REQUIRED)
   add_rostest(test/rostest/bag_playback.test)
   # The nodelets on the shipped bag (rates, topics, online == offline) and on bad scans. Own main() (ros::init).
   add_rostest_gtest(test_place_accuracy test/rostest/place_classification.test test/ros/test_place_accuracy.cpp)
@@ -610,7 +592,6 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_bad_input SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bad_input ${catkin_LIBRARIES})
   add_dependencies(test_bad_input ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets)
-  find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
   roslaunch_add_file_check(test/rostest)
   catkin_add_gtest(test_bag_reader test/unit/test_bag_reader.cpp)

@@ -22,6 +22,7 @@
   <depend>image_geometry</depend>
   <depend>image_transport</depend>
   <depend>map_msgs</depend>
+  <depend>message_filters</depend>
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>
   <depend>pcl_conversions</depend>

@@ -29,4 +29,23 @@ echo
 echo "== scan simulator (ray casting) =="
 rosrun semantic_places bench_simulator --json "$out/simulator.json"
 echo
+echo "== semantic localization: one particle-filter update, 10,000 particles, laser vs semantic + laser vs semantic =="
+rosrun semantic_places bench_localization --json "$out/localization.json"
+echo
+echo "== door detector: ms per 640x480 organized cloud, one thread =="
+rosrun semantic_places bench_doors --json "$out/doors.json"
+echo
+echo "== object detectors: ms per 640x480 image, one core =="
+rosrun semantic_places bench_vision --json "$out/vision.json"
+echo
+echo "== Dempster-Shafer fusion: one update on a 2000 x 2000 map =="
+rosrun semantic_places bench_fusion --json "$out/fusion.json"
+echo
+if [ -d "$data/segmentation" ]; then
+  echo "== room segmentation on the ground-truth maps (recall / precision, Bormann et al.) =="
+  rosrun semantic_places bench_segmentation "$data/segmentation"
+else
+  echo "(no $data/segmentation: skipping the segmentation benchmark)"
+fi
+echo
 echo "results: $out/*.json"

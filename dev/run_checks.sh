@@ -2,8 +2,9 @@
 # Static checks of the package, each written as a JUnit result so that catkin_test_results counts it:
 #  - catkin_lint -W2 --strict
 #  - clang-format-14 --dry-run --Werror on every C++ file
-#  - the core library is free of ROS: no ROS header in include/semantic_places/core or src/core, and the built
-#    libsemantic_places_core.so links no ROS library (debian_ros_notes.md, section 4).
+#  - the core libraries are free of ROS: no ROS header in include/semantic_places/core or src/core, and none of the
+#    built ROS-free libraries (core, doors, fusion, localization, pose_clusters, segmentation, vision) links a ROS
+#    library (debian_ros_notes.md, section 4).
 set -uo pipefail
 out=${1:?usage: run_checks.sh RESULT_DIR}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -53,12 +54,15 @@ junit clang_format $([ $rc -eq 0 ] && echo 0 || echo 1) "$tmp/fmt"
 pattern='#include *[<"](ros|nodelet|pluginlib|tf2_ros|rosbag|image_transport|cv_bridge|pcl_conversions|dynamic_reconfigure|mrpt/ros1bridge|[a-z_]+_msgs)/'
 (cd "$root" && grep -rnE "$pattern" include/semantic_places/core src/core) >"$tmp/core" 2>&1
 if [ -s "$tmp/core" ]; then failed=1; else failed=0; fi
-lib="$ws/devel/lib/libsemantic_places_core.so"
-if [ -f "$lib" ]; then
-  ldd "$lib" | grep -iE 'ros|catkin|console_bridge' >>"$tmp/core" && failed=1
-else
-  echo "missing $lib (build first)" >>"$tmp/core"; failed=1
-fi
+# Every ROS-free library of the core (one per area: its sources are in src/core, its headers in core/).
+for name in core doors fusion localization pose_clusters segmentation vision; do
+  lib="$ws/devel/lib/libsemantic_places_$name.so"
+  if [ -f "$lib" ]; then
+    ldd "$lib" | grep -iE 'ros|catkin|console_bridge' | sed "s|^|$lib: |" >>"$tmp/core" && failed=1
+  else
+    echo "missing $lib (build first)" >>"$tmp/core"; failed=1
+  fi
+done
 junit core_is_ros_free $failed "$tmp/core"
 
 exit $status

@@ -588,6 +588,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/rviz_markers.test DEPENDENCIES ${PROJECT_NAME}_nodelets)
   # launch/demo.launch (make demo): the PlaceAccuracy node's final report on the shipped bag.
   add_rostest(test/rostest/demo.test DEPENDENCIES ${PROJECT_NAME}_nodelets place_accuracy_node)
+  # launch/semantic_places.launch: the whole system in one manager on the shipped bag; its rviz config under Xvfb.
+  add_rostest(test/rostest/semantic_places.test DEPENDENCIES ${PROJECT_NAME}_nodelets
+    ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_vision_nodelets
+    ${PROJECT_NAME}_fusion_nodelets)
+  add_rostest(test/rostest/rviz_system.test DEPENDENCIES ${PROJECT_NAME}_localization_nodelets)
   add_rostest_gtest(test_bad_input test/rostest/bad_input.test test/ros/test_bad_input.cpp)
   target_include_directories(test_bad_input SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_bad_input ${catkin_LIBRARIES})

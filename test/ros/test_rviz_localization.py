@@ -87,6 +87,7 @@ class RvizLocalization(unittest.TestCase):
 
     def test_rviz_renders_particle_cloud(self):
         config = rospy.get_param('~config')
+        self.shot_name = rospy.get_param('~shot_name', 'rviz_localization')
         min_pixels = rospy.get_param('~min_particle_pixels', 200)
         max_control = rospy.get_param('~max_control_pixels', 20)
 
@@ -106,7 +107,7 @@ class RvizLocalization(unittest.TestCase):
         while time.time() - start < 25.0:
             time.sleep(2.0)
             self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-            shot = self.shoot('rviz_localization.png')
+            shot = self.shoot(self.shot_name + '.png')
             counts = colour_pixels(shot)
             if counts['particles'] >= min_pixels and counts['map'] >= MIN_MAP_PIXELS:
                 break
@@ -129,7 +130,7 @@ class RvizLocalization(unittest.TestCase):
         self.startRviz(control)
         time.sleep(elapsed + 4.0)
         self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
-        control_shot = self.shoot('rviz_localization_control.png')
+        control_shot = self.shoot(self.shot_name + '_control.png')
         self.stopRviz()
         control_counts = colour_pixels(control_shot)
         rospy.loginfo('control shot %s: pixels %s', control_shot, control_counts)

@@ -245,4 +245,14 @@ if(CATKIN_ENABLE_TESTING)
     PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_tools ${PROJECT_NAME}_core GTest::gtest_main)
   add_dependencies(test_tools ${SEMANTIC_PLACES_TOOLS})
+  # Corrupt, truncated, wrong-version and absurdly large models, maps and scan files: exit 2, file named, no output
+  # (issue 10); plus the core loaders' size limits. Same pattern as test_tools.
+  catkin_add_gtest(test_file_robustness test/unit/test_file_robustness.cpp)
+  target_compile_definitions(test_file_robustness PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_file_robustness ${PROJECT_NAME}_core GTest::gtest_main)
+  add_dependencies(test_file_robustness ${SEMANTIC_PLACES_TOOLS})
+  # The core loaders' limits and the fuzzing findings (fuzz/), as regression tests; also run by `make sanitize`.
+  catkin_add_gtest(test_input_limits test/unit/test_input_limits.cpp)
+  target_link_libraries(test_input_limits ${PROJECT_NAME}_core GTest::gtest_main)
 endif()

@@ -13,10 +13,17 @@ CATKIN   := catkin_make -C $(WS) -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=
 SETUP    := source $(WS)/devel/setup.bash
 # A private master and log folders for tests, so they never touch $HOME or another roscore.
 TEST_PORT ?= 11611
+# Fuzzing and sanitizer builds (fuzz/CMakeLists.txt, Debian's clang, outside catkin): total fuzzing seconds shared by
+# the harnesses in `make fuzz` and `make test`; FUZZ_HARNESSES limits the run to some of them.
+FUZZ_WS      := $(WS)/fuzz
+FUZZ_SECONDS ?= 250
+FUZZ_HARNESSES ?=
+FUZZ_CMAKE   := cmake -S $(CURDIR)/fuzz -B $(FUZZ_WS) -DCMAKE_BUILD_TYPE=None -DCMAKE_C_COMPILER=clang-14 \
+                -DCMAKE_CXX_COMPILER=clang++-14
 TEST_ENV := ROS_MASTER_URI=http://127.0.0.1:$(TEST_PORT) ROS_IP=127.0.0.1 ROS_HOME=$(WS)/ros_home \
             ROS_LOG_DIR=$(WS)/ros_home/log SEMANTIC_PLACES_DATA=$(DATA)
 
-.PHONY: all deps link-package build test checks demo bench models test-data clean help
+.PHONY: all deps link-package build test checks demo bench models test-data clean help fuzz fuzz-build sanitize
 
 all: build
 
@@ -24,6 +31,8 @@ help:
 	@echo "make deps   - install the Debian packages (apt; idempotent)"
 	@echo "make build  - build into .ws/ (then: source .ws/devel/setup.bash; rosrun semantic_places <tool>)"
 	@echo "make test   - deps + build + unit tests, rostests, catkin_lint, format and core checks"
+	@echo "make fuzz   - build the libFuzzer harnesses (clang, ASan+UBSan) and run them FUZZ_SECONDS in total"
+	@echo "make sanitize - the core unit tests built with ASan+UBSan, run"
 	@echo "make demo   - generate a building, train a classifier on it, evaluate it (data the package owns)"
 	@echo "make bench  - benchmarks (tables on stdout, JSON in bench_results/)"
 	@echo "make models - retrain the shipped default models in models/ from generated buildings"
@@ -52,6 +61,8 @@ test: deps build
 	mkdir -p $(WS)/ros_home/log
 	-bash dev/run_checks.sh $(WS)/build/test_results/static_checks
 	$(SETUP) && $(TEST_ENV) $(CATKIN) run_tests -j1
+	-$(MAKE) --no-print-directory fuzz
+	-$(MAKE) --no-print-directory sanitize
 	@catkin_test_results --verbose $(WS)/build/test_results > $(WS)/test_summary.txt; rc=$$?; \
 	  cat $(WS)/test_summary.txt; \
 	  awk '/^Summary:/ {t=$$2; e=$$4; f=$$6; s=$$8; printf "%d passed, %d failed, %d skipped\n", t-e-f-s, e+f, s}' \
@@ -69,6 +80,18 @@ test-data: deps build
 
 bench: deps build
 	$(SETUP) && SEMANTIC_PLACES_DATA=$(DATA) bash dev/bench.sh $(CURDIR)/bench_results
+
+fuzz-build:
+	@$(FUZZ_CMAKE) >/dev/null
+	cmake --build $(FUZZ_WS) --target fuzzers -- -j$(JOBS)
+
+fuzz: fuzz-build
+	bash fuzz/run_fuzzers.sh $(FUZZ_WS) $(WS)/build/test_results/fuzz $(FUZZ_SECONDS) $(FUZZ_HARNESSES)
+
+sanitize:
+	@$(FUZZ_CMAKE) >/dev/null
+	cmake --build $(FUZZ_WS) --target sanitize_tests -- -j$(JOBS)
+	SEMANTIC_PLACES_DATA=$(DATA) bash fuzz/run_sanitized_tests.sh $(FUZZ_WS) $(WS)/build/test_results/sanitize
 
 clean:
 	rm -rf $(WS)

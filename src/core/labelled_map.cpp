@@ -226,6 +226,64 @@ bool readKey(const YAML::Node& node, const std::string& key, const std::string& 
   return true;
 }
 
+/// True when text is well-formed UTF-8 (no overlong forms, surrogates or code points above U+10FFFF).
+bool isUtf8(const std::string& text)
+{
+  std::size_t i = 0;
+  while (i < text.size())
+  {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    std::size_t extra = 0;
+    unsigned int cp = 0;
+    if (c < 0x80)
+    {
+      ++i;
+      continue;
+    }
+    if (c >= 0xc2 && c <= 0xdf)
+    {
+      extra = 1;
+      cp = c & 0x1f;
+    }
+    else if (c >= 0xe0 && c <= 0xef)
+    {
+      extra = 2;
+      cp = c & 0x0f;
+    }
+    else if (c >= 0xf0 && c <= 0xf4)
+    {
+      extra = 3;
+      cp = c & 0x07;
+    }
+    else
+    {
+      return false;
+    }
+    if (i + extra >= text.size())
+    {
+      return false;
+    }
+    for (std::size_t k = 1; k <= extra; ++k)
+    {
+      const unsigned char cc = static_cast<unsigned char>(text[i + k]);
+      if ((cc & 0xc0) != 0x80)
+      {
+        return false;
+      }
+      cp = (cp << 6) | (cc & 0x3f);
+    }
+    if ((extra == 2 && (cp < 0x800 || (cp >= 0xd800 && cp <= 0xdfff))) ||
+        (extra == 3 && (cp < 0x10000 || cp > 0x10ffff)))
+    {
+      return false;
+    }
+    i += extra + 1;
+  }
+  return true;
+}
+
+/// A class name is non-empty UTF-8 text without control characters (it is written back to YAML and to ROS messages,
+/// which would otherwise change it).
 bool validClassName(const std::string& name)
 {
   if (name.empty())
@@ -239,7 +297,7 @@ bool validClassName(const std::string& name)
       return false;
     }
   }
-  return true;
+  return isUtf8(name);
 }
 
 std::string resolveRelative(const std::string& yaml_path, const std::string& image)
@@ -293,6 +351,18 @@ bool LabelledMap::load(const std::string& yaml_path, LabelledMap* map, std::stri
   if (!fs::exists(yaml_path, ec))
   {
     *err = yaml_path + ": map YAML not found";
+    return false;
+  }
+  if (!fs::is_regular_file(yaml_path, ec))
+  {
+    *err = yaml_path + ": map YAML is not a regular file";
+    return false;
+  }
+  const std::uintmax_t yaml_bytes = fs::file_size(yaml_path, ec);
+  if (!ec && yaml_bytes > MAX_YAML_BYTES)
+  {
+    *err = yaml_path + ": map YAML is " + std::to_string(yaml_bytes) + " bytes, larger than the limit of " +
+           std::to_string(MAX_YAML_BYTES >> 10) + " KiB (corrupt, or not a map_server YAML)";
     return false;
   }
   YAML::Node doc;

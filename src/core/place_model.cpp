@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -812,6 +813,20 @@ bool loadPlaceModel(const std::string& path, PlaceModel* model, std::string* err
   if (!in)
   {
     setError(error, path + ": cannot open (" + std::strerror(errno) + ")");
+    return false;
+  }
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+  {
+    setError(error, path + ": not a regular file");
+    return false;
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > MAX_PLACE_MODEL_BYTES)
+  {
+    setError(error, path + ": " + std::to_string(bytes) + " bytes, larger than the limit of " +
+                        std::to_string(MAX_PLACE_MODEL_BYTES >> 20) +
+                        " MiB for a place model (corrupt or not a model)");
     return false;
   }
   std::ostringstream text;

@@ -668,7 +668,14 @@ bool extractLines(const CleanScan& scan, const HoughPolygonConfig& config, std::
   const int n_theta = std::max(4, static_cast<int>(std::lround(PI / config.theta_step)));
   const double theta_step = PI / n_theta;
   const double inv_rho_step = 1.0 / config.rho_step;
-  const int half = static_cast<int>(std::ceil(rho_max * inv_rho_step)) + 1;
+  // The size check is done in double first: a huge max range (e.g. L_max = 1e23 m) must not overflow the int cast.
+  const double half_bins = std::ceil(rho_max * inv_rho_step) + 1.0;
+  if (!((2.0 * half_bins + 1.0) * n_theta <= static_cast<double>(MAX_ACCUMULATOR_CELLS)))
+  {
+    return fail(error, "extractLines: Hough accumulator too large (max range " + std::to_string(rho_max) +
+                           " m / rho_step " + std::to_string(config.rho_step) + ")");
+  }
+  const int half = static_cast<int>(half_bins);
   const std::size_t n_rho = 2 * static_cast<std::size_t>(half) + 1;
   const double rho_offset = static_cast<double>(half) + 0.5;
   if (n_rho * static_cast<std::size_t>(n_theta) > MAX_ACCUMULATOR_CELLS)

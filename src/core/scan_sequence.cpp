@@ -297,6 +297,43 @@ bool entryFromJson(const json& obj, ScanEntry* entry, std::string* error)
   return true;
 }
 
+/**
+ * std::getline with a bound: reads up to '\n' (not stored) or the end of the stream into *line. Returns false at the
+ * end of the stream when nothing was read; sets *too_long and stops (the rest of the line unread) when the line holds
+ * more than max_bytes characters.
+ */
+bool readBoundedLine(std::istream& in, std::string* line, std::size_t max_bytes, bool* too_long)
+{
+  line->clear();
+  *too_long = false;
+  std::streambuf* buf = in.rdbuf();
+  if (buf == nullptr || !in.good())
+  {
+    return false;
+  }
+  bool got_any = false;
+  for (;;)
+  {
+    const int c = buf->sbumpc();
+    if (c == std::char_traits<char>::eof())
+    {
+      in.setstate(std::ios::eofbit);
+      return got_any;
+    }
+    got_any = true;
+    if (c == '\n')
+    {
+      return true;
+    }
+    if (line->size() >= max_bytes)
+    {
+      *too_long = true;
+      return true;
+    }
+    line->push_back(static_cast<char>(c));
+  }
+}
+
 bool isBlank(const std::string& line)
 {
   for (const char c : line)
@@ -338,7 +375,7 @@ bool parseScanEntry(const std::string& line, ScanEntry* entry, std::string* erro
   {
     obj = json::parse(line);
   }
-  catch (const json::parse_error& first)
+  catch (const json::exception& first)  // parse_error, and out_of_range for a number like 1e999 (number overflow)
   {
     std::string rewritten;
     bool ok = false;
@@ -349,7 +386,7 @@ bool parseScanEntry(const std::string& line, ScanEntry* entry, std::string* erro
         obj = json::parse(rewritten);
         ok = true;
       }
-      catch (const json::parse_error&)
+      catch (const json::exception&)
       {
         ok = false;
       }
@@ -370,9 +407,16 @@ bool readScanSequence(std::istream& in, const std::string& name, ScanSequence* s
   ScanSequence seq;
   std::string line;
   std::size_t line_number = 0;
-  while (std::getline(in, line))
+  bool too_long = false;
+  while (readBoundedLine(in, &line, MAX_SCAN_LINE_BYTES, &too_long))
   {
     ++line_number;
+    if (too_long)
+    {
+      *err = name + ":" + std::to_string(line_number) + ": line longer than " +
+             std::to_string(MAX_SCAN_LINE_BYTES >> 20) + " MiB (corrupt file, or not a *.scans.jsonl file)";
+      return false;
+    }
     if (!line.empty() && line.back() == '\r')
     {
       line.pop_back();

@@ -44,6 +44,8 @@ class LabelledMap
 public:
   /// Images larger than this on either side are rejected as absurd (the largest real map is 4992 x 5504).
   static constexpr int MAX_SIDE = 20000;
+  /// Map YAML files larger than this (1 MiB; a real one is a few hundred bytes) are rejected before parsing.
+  static constexpr std::size_t MAX_YAML_BYTES = std::size_t{1} << 20;
 
   LabelledMap();
 
@@ -51,7 +53,9 @@ public:
    * Loads map.yaml (and the images it names; relative paths are relative to the YAML's folder).
    * Class ids found in the label image but not listed under labels.classes are reset to 0 (unlabelled) and
    * reported in *warnings, one line per id with its pixel count.
-   * @return false with "<file>: <problem>" in *error; *map is then left unchanged.
+   * @return false with "<file>: <problem>" in *error; *map is then left unchanged. Absurd files are refused before
+   *         they are read: a YAML larger than MAX_YAML_BYTES, a PNG / PGM / PPM whose header declares more than
+   *         MAX_SIDE pixels a side.
    */
   static bool load(const std::string& yaml_path, LabelledMap* map, std::string* error,
                    std::vector<std::string>* warnings = nullptr);

@@ -45,6 +45,7 @@
 #ifndef SEMANTIC_PLACES_CORE_PLACE_MODEL_H
 #define SEMANTIC_PLACES_CORE_PLACE_MODEL_H
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <utility>
@@ -59,6 +60,10 @@ namespace semantic_places
 constexpr const char* PLACE_MODEL_FORMAT = "semantic_places/place_model";
 /// The format version this build writes and reads.
 constexpr int PLACE_MODEL_FORMAT_VERSION = 1;
+
+/// Largest model file loadPlaceModel() reads (32 MiB; the shipped models are under 200 kB). The YAML node tree takes
+/// far more memory than the text, so a larger file is refused as corrupt before it is read.
+constexpr std::size_t MAX_PLACE_MODEL_BYTES = std::size_t{32} << 20;
 
 /// A place classifier with its provenance.
 struct PlaceModel
@@ -84,8 +89,9 @@ bool savePlaceModel(const std::string& path, const PlaceModel& model, std::strin
 
 /**
  * Reads and checks a model file. Never throws: a missing, truncated, non-YAML, wrong-format, wrong-version or
- * inconsistent file (feature index out of range, names count != count, unknown stage classes, alpha not finite...)
- * returns false with "<path>: <where>: <problem>" in *error (if not null); *model is then unchanged.
+ * inconsistent file (feature index out of range, names count != count, unknown stage classes, alpha not finite...),
+ * a file that is not a regular file or is larger than MAX_PLACE_MODEL_BYTES returns false with "<path>: <where>:
+ * <problem>" in *error (if not null); *model is then unchanged.
  */
 bool loadPlaceModel(const std::string& path, PlaceModel* model, std::string* error);
 

@@ -30,6 +30,10 @@
 
 namespace semantic_places
 {
+/// Longest line the reader accepts (16 MiB; a 100000-beam scan is about 1 MB): a longer one is an error, so a corrupt
+/// or hostile file without newlines cannot make the reader hold gigabytes.
+constexpr std::size_t MAX_SCAN_LINE_BYTES = std::size_t{16} << 20;
+
 /// x (m), y (m), theta (rad).
 using PoseArray = std::array<double, 3>;
 
@@ -58,7 +62,8 @@ struct ScanSequence
 
 /**
  * Reads a `*.scans.jsonl` file.
- * @return false with "<path>:<line>: <problem>" (or "<path>: <problem>" for file errors) in *error.
+ * @return false with "<path>:<line>: <problem>" (or "<path>: <problem>" for file errors) in *error; a line longer
+ *         than MAX_SCAN_LINE_BYTES is such an error (it is not read to its end).
  */
 bool readScanSequence(const std::string& path, ScanSequence* sequence, std::string* error);
 

@@ -5,8 +5,8 @@
 // Input: byte 0 = mode bits (bit 0-1 extractor, bit 2 feed a raw CleanScan, bit 3 repeat the ranges to a beam count,
 // bit 4 full_circle of a raw CleanScan); then angle_min, angle_increment, range_min, range_max, ScanPolicy::max_range
 // as raw doubles; in repeat mode a uint32 beam count (modulo MAX_BEAMS + 1); the rest is float32 ranges.
-// Checked: no crash or sanitizer report, and every success obeys the contract (CleanScan invariants, finite
-// features).
+// Checked: no crash or sanitizer report, every success obeys the contract (CleanScan invariants, finite features),
+// and a scan that passes the beam rules gives features unless one would not be finite.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -146,7 +146,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size)
     checkClean(clean);
   }
   const bool ok = fx.extract(scan, policy, features.data(), &error);
-  if (ok != cleaned)
+  // extract() may refuse a scan that passed the beam rules only because a feature would not be finite as a float
+  // (moments that underflow for ranges of 1e-30 m, squares that overflow for L_max = 1e306 m): the scan is then
+  // skipped like a bad one. Any other disagreement is a bug.
+  if ((ok && !cleaned) || (cleaned && !ok && error.find("is not finite") == std::string::npos))
   {
     invariantFailed("extract(LaserScan) and cleanScan() disagree: " + error);
   }

@@ -43,7 +43,7 @@ for h in "${harnesses[@]}"; do
     elapsed=$(( $(date +%s) - start ))
   fi
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -n 1)
-  cov=$(grep -oE '#[0-9]+ +DONE +cov: [0-9]+ ft: [0-9]+' "$log" | tail -n 1 | grep -oE 'cov: [0-9]+ ft: [0-9]+')
+  cov=$(grep -oE 'DONE +cov: [0-9]+ ft: [0-9]+' "$log" | tail -n 1 | grep -oE 'cov: [0-9]+ ft: [0-9]+')
   f="$out/fuzz-$h.xml"
   {
     echo '<?xml version="1.0" encoding="UTF-8"?>'

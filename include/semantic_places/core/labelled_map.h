@@ -53,6 +53,7 @@ public:
    * Loads map.yaml (and the images it names; relative paths are relative to the YAML's folder).
    * Class ids found in the label image but not listed under labels.classes are reset to 0 (unlabelled) and
    * reported in *warnings, one line per id with its pixel count.
+   * Class names must be non-empty UTF-8 text without control characters.
    * @return false with "<file>: <problem>" in *error; *map is then left unchanged. Absurd files are refused before
    *         they are read: a YAML larger than MAX_YAML_BYTES, a PNG / PGM / PPM whose header declares more than
    *         MAX_SIDE pixels a side.

@@ -62,8 +62,10 @@ test: deps build
 	-bash dev/run_checks.sh $(WS)/build/test_results/static_checks
 	-bash dev/check_install.sh $(WS)/build/test_results/static_checks
 	$(SETUP) && $(TEST_ENV) $(CATKIN) run_tests -j1
-	-$(MAKE) --no-print-directory fuzz
-	-$(MAKE) --no-print-directory sanitize
+	$(MAKE) --no-print-directory fuzz || bash dev/junit_fail.sh fuzz $(WS)/build/test_results/fuzz \
+	  "make fuzz failed to build or run (see its log above)"
+	$(MAKE) --no-print-directory sanitize || bash dev/junit_fail.sh sanitize $(WS)/build/test_results/sanitize \
+	  "make sanitize failed to build or run (see its log above)"
 	@catkin_test_results --verbose $(WS)/build/test_results > $(WS)/test_summary.txt; rc=$$?; \
 	  cat $(WS)/test_summary.txt; \
 	  awk '/^Summary:/ {t=$$2; e=$$4; f=$$6; s=$$8; printf "%d passed, %d failed, %d skipped\n", t-e-f-s, e+f, s}' \

@@ -1,43 +1,19 @@
 // detect_doors and evaluate_doors as a user runs them: --help, exit code 2 with the file named on bad input, a door
 // found in an organized ASCII PCD file of a synthetic doorway, JSON written atomically.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "semantic_places/core/door_scene.h"
+#include "tool_test_support.h"
 
 namespace
 {
-struct ToolRun
-{
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
-ToolRun run(const std::string& args)
-{
-  ToolRun r;
-  const std::string cmd = std::string(TOOLS_DIR) + "/" + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr)
-  {
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-  {
-    r.output.append(buf.data(), n);
-  }
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using semantic_places::test::runTool;
+using semantic_places::test::ToolResult;
 
 std::string tempPath(const std::string& name)
 {
@@ -50,7 +26,7 @@ TEST(DoorTools, PrintHelp)
 {
   for (const char* tool : {"detect_doors", "evaluate_doors"})
   {
-    const ToolRun r = run(std::string(tool) + " --help");
+    const ToolResult r = runTool(tool, "--help");
     EXPECT_EQ(r.code, 0) << tool;
     EXPECT_NE(r.output.find("--json"), std::string::npos) << r.output;
   }
@@ -59,20 +35,20 @@ TEST(DoorTools, PrintHelp)
 TEST(DoorTools, RefuseBadInputWithExitCodeTwoNamingTheFile)
 {
   const std::string missing = tempPath("missing.bag");
-  ToolRun r = run("detect_doors --bag " + missing);
+  ToolResult r = runTool("detect_doors", "--bag " + missing);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(missing), std::string::npos) << r.output;
-  r = run("detect_doors --pcd " + tempPath("missing.pcd"));
+  r = runTool("detect_doors", "--pcd " + tempPath("missing.pcd"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("missing.pcd"), std::string::npos) << r.output;
-  r = run("detect_doors");  // neither --bag nor --pcd
+  r = runTool("detect_doors");  // neither --bag nor --pcd
   EXPECT_EQ(r.code, 2);
   const std::string bad_config = tempPath("bad.yaml");
   std::ofstream(bad_config) << "min_width: 2.0\n";
-  r = run("detect_doors --pcd x.pcd --config " + bad_config);
+  r = runTool("detect_doors", "--pcd x.pcd --config " + bad_config);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(bad_config), std::string::npos) << r.output;
-  r = run("evaluate_doors --world " + tempPath("no_world") + " --bag " + missing);
+  r = runTool("evaluate_doors", "--world " + tempPath("no_world") + " --bag " + missing);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("no_world"), std::string::npos) << r.output;
 }
@@ -97,7 +73,7 @@ TEST(DoorTools, DetectsTheDoorOfAnOrganizedPcdFile)
   }
   const std::string json_out = tempPath("door.json");
   std::remove(json_out.c_str());
-  const ToolRun r = run("detect_doors --pcd " + pcd + " --json --json-out " + json_out);
+  const ToolResult r = runTool("detect_doors", "--pcd " + pcd + " --json --json-out " + json_out);
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(std::ifstream(json_out));
   EXPECT_EQ(j["frames_total"], 1);

@@ -1,54 +1,19 @@
 // localization_experiment and bench_localization as a user meets them: --help, exit code 2 naming the file on bad
 // input, no partial output, and a small end-to-end run on a generated ambiguous world and its simulated run.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tool_test_support.h"
+
 namespace
 {
-struct Result
-{
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
-Result runCommand(const std::string& cmd)
-{
-  Result r;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p)
-    return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-    r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-Result run(const std::string& tool, const std::string& args)
-{
-  return runCommand(std::string(TOOLS_DIR) + "/" + tool + " " + args);
-}
-
-bool exists(const std::string& p)
-{
-  return access(p.c_str(), F_OK) == 0;
-}
-
-std::string tempDir()
-{
-  char tmpl[] = "/tmp/test_localization_tools_XXXXXX";
-  const char* d = mkdtemp(tmpl);
-  return d ? d : "/tmp";
-}
+using semantic_places::test::fileExists;
+using semantic_places::test::runCommand;
+using semantic_places::test::runTool;
+using semantic_places::test::ToolResult;
 
 /// A generated ambiguous world and a 40 s simulated run in it (once for the whole file).
 struct Fixture
@@ -60,20 +25,21 @@ struct Fixture
   std::string log;
   Fixture()
   {
-    dir = tempDir();
+    dir = semantic_places::test::makeTempDir("test_localization_tools_");
     world = dir + "/world";
     bag = dir + "/run.bag";
-    const Result g = run("generate_world", "--config " + std::string(PACKAGE_DIR) +
-                                               "/config/ambiguous_worlds.yaml --style ambiguous_corridor --seed 3 "
-                                               "--out " +
-                                               world);
-    const Result s = run("simulate_run", "--world " + world + " --out " + bag + " --duration 40 --seed 3");
-    ok = g.code == 0 && s.code == 0;
+    const ToolResult g =
+        runTool("generate_world", "--config " + std::string(PACKAGE_DIR) +
+                                      "/config/ambiguous_worlds.yaml --style ambiguous_corridor --seed 3 "
+                                      "--out " +
+                                      world);
+    const ToolResult s = runTool("simulate_run", "--world " + world + " --out " + bag + " --duration 40 --seed 3");
+    ok = !dir.empty() && g.code == 0 && s.code == 0;
     log = g.output + s.output;
   }
   ~Fixture()
   {
-    runCommand("rm -rf " + dir);
+    semantic_places::test::removeTree(dir);
   }
 };
 
@@ -86,7 +52,7 @@ const Fixture& fixture()
 
 TEST(LocalizationExperimentTool, HelpExitsZero)
 {
-  const Result r = run("localization_experiment", "--help");
+  const ToolResult r = runTool("localization_experiment", "--help");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("--particles"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--mode"), std::string::npos) << r.output;
@@ -94,7 +60,7 @@ TEST(LocalizationExperimentTool, HelpExitsZero)
 
 TEST(LocalizationExperimentTool, MissingMapIsBadInputNamingTheFile)
 {
-  const Result r = run("localization_experiment", "--map /nonexistent/map.yaml --scans /nonexistent/s.jsonl");
+  const ToolResult r = runTool("localization_experiment", "--map /nonexistent/map.yaml --scans /nonexistent/s.jsonl");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/map.yaml"), std::string::npos) << r.output;
 }
@@ -105,7 +71,7 @@ TEST(LocalizationExperimentTool, BagWithoutSideCarIsBadInputNamingTheSideCar)
   ASSERT_TRUE(f.ok) << f.log;
   const std::string lonely = f.dir + "/lonely.bag";
   runCommand("cp " + f.bag + " " + lonely);
-  const Result r = run("localization_experiment", "--world " + f.world + " --bag " + lonely);
+  const ToolResult r = runTool("localization_experiment", "--world " + f.world + " --bag " + lonely);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("lonely.scans.jsonl"), std::string::npos) << r.output;
 }
@@ -114,17 +80,17 @@ TEST(LocalizationExperimentTool, UnknownModeAndScansWithoutPosesAreBadInput)
 {
   const Fixture& f = fixture();
   ASSERT_TRUE(f.ok) << f.log;
-  Result r = run("localization_experiment", "--world " + f.world + " --bag " + f.bag + " --mode amcl");
+  ToolResult r = runTool("localization_experiment", "--world " + f.world + " --bag " + f.bag + " --mode amcl");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("amcl"), std::string::npos) << r.output;
   // The same scans without their true poses: no ground truth, no experiment; no partial --json-out either.
   const std::string no_pose = f.dir + "/no_pose.scans.jsonl";
   runCommand("sed 's/\"pose\": \\[[^]]*\\]/\"pose\": null/' " + f.dir + "/run.scans.jsonl > " + no_pose);
   const std::string out = f.dir + "/out.json";
-  r = run("localization_experiment", "--world " + f.world + " --scans " + no_pose + " --json-out " + out);
+  r = runTool("localization_experiment", "--world " + f.world + " --scans " + no_pose + " --json-out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no_pose.scans.jsonl"), std::string::npos) << r.output;
-  EXPECT_FALSE(exists(out));
+  EXPECT_FALSE(fileExists(out));
 }
 
 TEST(LocalizationExperimentTool, SmallRunReportsEveryMode)
@@ -132,10 +98,11 @@ TEST(LocalizationExperimentTool, SmallRunReportsEveryMode)
   const Fixture& f = fixture();
   ASSERT_TRUE(f.ok) << f.log;
   const std::string out = f.dir + "/result.json";
-  const Result r = run("localization_experiment", "--world " + f.world + " --bag " + f.bag +
-                                                      " --mode semantic_laser,odometry --particles 2000 --runs 2 "
-                                                      "--json --json-out " +
-                                                      out);
+  const ToolResult r =
+      runTool("localization_experiment", "--world " + f.world + " --bag " + f.bag +
+                                             " --mode semantic_laser,odometry --particles 2000 --runs 2 "
+                                             "--json --json-out " +
+                                             out);
   ASSERT_EQ(r.code, 0) << r.output;
   nlohmann::json j;
   std::ifstream in(out);
@@ -158,10 +125,10 @@ TEST(LocalizationExperimentTool, SmallRunReportsEveryMode)
 
 TEST(BenchLocalizationTool, HelpAndBadArguments)
 {
-  Result r = run("bench_localization", "--help");
+  ToolResult r = runTool("bench_localization", "--help");
   EXPECT_EQ(r.code, 0) << r.output;
-  r = run("bench_localization", "--particles 0");
+  r = runTool("bench_localization", "--particles 0");
   EXPECT_EQ(r.code, 2) << r.output;
-  r = run("bench_localization", "--frobnicate 3");
+  r = runTool("bench_localization", "--frobnicate 3");
   EXPECT_EQ(r.code, 2) << r.output;
 }

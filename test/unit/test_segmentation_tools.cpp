@@ -1,58 +1,25 @@
 // segment_rooms and evaluate_segmentation as a user meets them: --help, exit code 2 with the file named on a missing
 // or corrupt input, no partial output, and a segment -> evaluate round trip on a two-room map written here.
 #include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "semantic_places/core/labelled_map.h"
+#include "tool_test_support.h"
 
 namespace
 {
-struct Result
-{
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
-Result run(const std::string& tool, const std::string& args)
-{
-  const std::string cmd = std::string(TOOLS_DIR) + "/" + tool + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p)
-  {
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-  {
-    r.output.append(buf.data(), n);
-  }
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-bool exists(const std::string& p)
-{
-  return access(p.c_str(), F_OK) == 0;
-}
+using semantic_places::test::fileExists;
+using semantic_places::test::runTool;
+using semantic_places::test::ToolResult;
 
 /// A fresh folder per test (several engineers run the suite on one machine).
 std::string tempDir(const std::string& name)
 {
-  const std::string dir = testing::TempDir() + "segtools_" + std::to_string(getpid()) + "_" + name;
-  mkdir(dir.c_str(), 0755);
-  return dir;
+  return semantic_places::test::makeTempDir("segtools_" + name + "_");
 }
 
 /// Two 4 m x 4 m rooms joined by a 0.9 m door, 0.05 m cells; also writes the ground truth (a separator line in the
@@ -77,12 +44,12 @@ std::string writeTwoRooms(const std::string& dir)
 
 TEST(SegmentationTools, HelpExitsZeroAndListsTheOptions)
 {
-  const Result s = run("segment_rooms", "--help");
+  const ToolResult s = runTool("segment_rooms", "--help");
   EXPECT_EQ(s.code, 0) << s.output;
   EXPECT_NE(s.output.find("usage:"), std::string::npos);
   EXPECT_NE(s.output.find("--method"), std::string::npos);
   EXPECT_NE(s.output.find("--doors"), std::string::npos);
-  const Result e = run("evaluate_segmentation", "--help");
+  const ToolResult e = runTool("evaluate_segmentation", "--help");
   EXPECT_EQ(e.code, 0) << e.output;
   EXPECT_NE(e.output.find("--gt"), std::string::npos);
   EXPECT_NE(e.output.find("--json"), std::string::npos);
@@ -92,11 +59,11 @@ TEST(SegmentationTools, MissingMapExitsTwoNamingTheFileAndWritesNothing)
 {
   const std::string dir = tempDir("missing");
   const std::string out = dir + "/seg.png";
-  const Result r = run("segment_rooms", "--map " + dir + "/no_such_map.yaml --out " + out);
+  const ToolResult r = runTool("segment_rooms", "--map " + dir + "/no_such_map.yaml --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("no_such_map.yaml"), std::string::npos) << r.output;
-  EXPECT_FALSE(exists(out));
-  EXPECT_FALSE(exists(dir + "/seg_labels.png"));
+  EXPECT_FALSE(fileExists(out));
+  EXPECT_FALSE(fileExists(dir + "/seg_labels.png"));
 }
 
 TEST(SegmentationTools, CorruptMapExitsTwoNamingTheFileAndWritesNothing)
@@ -108,48 +75,48 @@ TEST(SegmentationTools, CorruptMapExitsTwoNamingTheFileAndWritesNothing)
     png << "this is not a PNG";
   }
   const std::string out = dir + "/seg.png";
-  Result r = run("segment_rooms", "--map " + yaml + " --out " + out);
+  ToolResult r = runTool("segment_rooms", "--map " + yaml + " --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("map.png"), std::string::npos) << r.output;
-  EXPECT_FALSE(exists(out));
+  EXPECT_FALSE(fileExists(out));
   {
     std::ofstream y(yaml, std::ios::trunc);
     y << "image: [unclosed\n";
   }
-  r = run("segment_rooms", "--map " + yaml + " --out " + out);
+  r = runTool("segment_rooms", "--map " + yaml + " --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("map.yaml"), std::string::npos) << r.output;
-  EXPECT_FALSE(exists(out));
+  EXPECT_FALSE(fileExists(out));
 }
 
 TEST(SegmentationTools, BadArgumentsExitTwo)
 {
   const std::string dir = tempDir("badargs");
   const std::string yaml = writeTwoRooms(dir);
-  EXPECT_EQ(run("segment_rooms", "--map " + yaml).code, 2);  // no --out
-  Result r = run("segment_rooms", "--map " + yaml + " --out " + dir + "/s.png --method voronoi");
+  EXPECT_EQ(runTool("segment_rooms", "--map " + yaml).code, 2);  // no --out
+  ToolResult r = runTool("segment_rooms", "--map " + yaml + " --out " + dir + "/s.png --method voronoi");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--method"), std::string::npos) << r.output;
-  r = run("segment_rooms", "--map " + yaml + " --out " + dir + "/s.png --door-width -1");
+  r = runTool("segment_rooms", "--map " + yaml + " --out " + dir + "/s.png --door-width -1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("door_width"), std::string::npos) << r.output;
   {
     std::ofstream d(dir + "/doors.yaml");
     d << "doors:\n  - {x: 1.0}\n";
   }
-  r = run("segment_rooms", "--map " + yaml + " --out " + dir + "/s.png --doors " + dir + "/doors.yaml");
+  r = runTool("segment_rooms", "--map " + yaml + " --out " + dir + "/s.png --doors " + dir + "/doors.yaml");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("doors.yaml"), std::string::npos) << r.output;
-  EXPECT_FALSE(exists(dir + "/s.png"));
-  EXPECT_EQ(run("evaluate_segmentation", "--gt " + dir + "/gt.png").code, 2);  // no --seg
-  r = run("evaluate_segmentation", "--gt " + dir + "/gt.png --seg " + dir + "/missing.png");
+  EXPECT_FALSE(fileExists(dir + "/s.png"));
+  EXPECT_EQ(runTool("evaluate_segmentation", "--gt " + dir + "/gt.png").code, 2);  // no --seg
+  r = runTool("evaluate_segmentation", "--gt " + dir + "/gt.png --seg " + dir + "/missing.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("missing.png"), std::string::npos) << r.output;
-  r = run("evaluate_segmentation", "--gt " + dir + "/nothere.png --seg " + dir + "/gt.png");
+  r = runTool("evaluate_segmentation", "--gt " + dir + "/nothere.png --seg " + dir + "/gt.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("nothere.png"), std::string::npos) << r.output;
   cv::imwrite(dir + "/small.png", cv::Mat::zeros(10, 10, CV_8UC1));
-  r = run("evaluate_segmentation", "--gt " + dir + "/gt.png --seg " + dir + "/small.png");
+  r = runTool("evaluate_segmentation", "--gt " + dir + "/gt.png --seg " + dir + "/small.png");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("size"), std::string::npos) << r.output;
 }
@@ -158,11 +125,12 @@ TEST(SegmentationTools, SegmentThenEvaluateRoundTrip)
 {
   const std::string dir = tempDir("roundtrip");
   const std::string yaml = writeTwoRooms(dir);
-  const Result s = run("segment_rooms", "--map " + yaml + " --out " + dir + "/seg.png --rooms " + dir + "/rooms.json");
+  const ToolResult s =
+      runTool("segment_rooms", "--map " + yaml + " --out " + dir + "/seg.png --rooms " + dir + "/rooms.json");
   ASSERT_EQ(s.code, 0) << s.output;
   EXPECT_NE(s.output.find("2 rooms"), std::string::npos) << s.output;
-  ASSERT_TRUE(exists(dir + "/seg.png"));
-  ASSERT_TRUE(exists(dir + "/seg_labels.png"));
+  ASSERT_TRUE(fileExists(dir + "/seg.png"));
+  ASSERT_TRUE(fileExists(dir + "/seg_labels.png"));
   const cv::Mat colour = cv::imread(dir + "/seg.png", cv::IMREAD_UNCHANGED);
   EXPECT_EQ(colour.channels(), 3);
   const cv::Mat ids = cv::imread(dir + "/seg_labels.png", cv::IMREAD_UNCHANGED);
@@ -175,8 +143,8 @@ TEST(SegmentationTools, SegmentThenEvaluateRoundTrip)
   EXPECT_EQ(rooms["doors"].size(), 1u);
   EXPECT_EQ(rooms["rooms"][0]["neighbours"].size(), 1u);
 
-  const Result e = run("evaluate_segmentation",
-                       "--gt " + dir + "/gt.png --seg " + dir + "/seg_labels.png --json --out " + dir + "/score.json");
+  const ToolResult e = runTool("evaluate_segmentation", "--gt " + dir + "/gt.png --seg " + dir +
+                                                            "/seg_labels.png --json --out " + dir + "/score.json");
   ASSERT_EQ(e.code, 0) << e.output;
   const nlohmann::json j = nlohmann::json::parse(e.output);
   EXPECT_EQ(j["gt_rooms"], 2);
@@ -184,5 +152,5 @@ TEST(SegmentationTools, SegmentThenEvaluateRoundTrip)
   // Each segment is a room plus up to half the 4 x 18 cell passage; the GT line takes 18 cells.
   EXPECT_GT(j["recall"].get<double>(), 0.99);
   EXPECT_GT(j["precision"].get<double>(), 0.99);
-  EXPECT_TRUE(exists(dir + "/score.json"));
+  EXPECT_TRUE(fileExists(dir + "/score.json"));
 }

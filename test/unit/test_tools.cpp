@@ -1,10 +1,7 @@
 // The command-line tools as a user meets them: --help, exit code 2 with the file named on bad input, no partial
 // output, and a real train -> evaluate round trip on a small map written here.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,39 +9,13 @@
 #include <string>
 
 #include "semantic_places/core/labelled_map.h"
+#include "tool_test_support.h"
 
 namespace
 {
-struct Result
-{
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
-Result run(const std::string& tool, const std::string& args)
-{
-  const std::string cmd = std::string(TOOLS_DIR) + "/" + tool + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p)
-  {
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-  {
-    r.output.append(buf.data(), n);
-  }
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-bool exists(const std::string& p)
-{
-  return access(p.c_str(), F_OK) == 0;
-}
+using semantic_places::test::fileExists;
+using semantic_places::test::runTool;
+using semantic_places::test::ToolResult;
 
 // Corridor (bottom) and office (top) joined by a doorway, 12 x 6 m at 0.05 m.
 std::string writeMap(const std::string& dir)
@@ -69,19 +40,19 @@ TEST(Tools, HelpExitsZeroAndListsTheOptions)
 {
   for (const char* tool : {"train", "evaluate", "generate_world"})
   {
-    const Result r = run(tool, "--help");
+    const ToolResult r = runTool(tool, "--help");
     EXPECT_EQ(r.code, 0) << tool << ": " << r.output;
     EXPECT_NE(r.output.find("usage:"), std::string::npos) << tool;
   }
-  EXPECT_NE(run("train", "--help").output.find("--class-map"), std::string::npos);
+  EXPECT_NE(runTool("train", "--help").output.find("--class-map"), std::string::npos);
 }
 
 TEST(Tools, BadArgumentsExitTwo)
 {
-  EXPECT_EQ(run("train", "--no-such-option").code, 2);
-  EXPECT_EQ(run("train", "--maps x.yaml").code, 2) << "--out is required";
-  EXPECT_EQ(run("evaluate", "--model").code, 2);
-  const Result r = run("train", "--maps m.yaml --out o.yaml --beams many");
+  EXPECT_EQ(runTool("train", "--no-such-option").code, 2);
+  EXPECT_EQ(runTool("train", "--maps x.yaml").code, 2) << "--out is required";
+  EXPECT_EQ(runTool("evaluate", "--model").code, 2);
+  const ToolResult r = runTool("train", "--maps m.yaml --out o.yaml --beams many");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--beams"), std::string::npos) << r.output;
 }
@@ -90,10 +61,10 @@ TEST(Tools, MissingInputIsNamedAndNothingIsWritten)
 {
   const std::string out = testing::TempDir() + "tools_missing_model.yaml";
   std::remove(out.c_str());
-  const Result r = run("train", "--maps /nonexistent/map.yaml --out " + out);
+  const ToolResult r = runTool("train", "--maps /nonexistent/map.yaml --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("/nonexistent/map.yaml"), std::string::npos) << r.output;
-  EXPECT_FALSE(exists(out));
+  EXPECT_FALSE(fileExists(out));
 }
 
 TEST(Tools, TrainThenEvaluateOnASmallMap)
@@ -101,15 +72,15 @@ TEST(Tools, TrainThenEvaluateOnASmallMap)
   const std::string dir = testing::TempDir() + "tools_roundtrip";
   const std::string map = writeMap(dir);
   const std::string model = dir + "/model.yaml";
-  const Result t = run("train", "--maps " + map + " --out " + model +
-                                    " --samples 600 --beams 90 --max-range 10 --rounds 30 --robot-radius 0.15"
-                                    " --class-map office=room --seed 3 --threads 1");
+  const ToolResult t = runTool("train", "--maps " + map + " --out " + model +
+                                            " --samples 600 --beams 90 --max-range 10 --rounds 30 --robot-radius 0.15"
+                                            " --class-map office=room --seed 3 --threads 1");
   ASSERT_EQ(t.code, 0) << t.output;
   EXPECT_NE(t.output.find("wrote"), std::string::npos);
-  ASSERT_TRUE(exists(model));
+  ASSERT_TRUE(fileExists(model));
 
-  const Result e =
-      run("evaluate", "--model " + model + " --maps " + map + " --samples 300 --seed 9 --class-map office=room --json");
+  const ToolResult e = runTool(
+      "evaluate", "--model " + model + " --maps " + map + " --samples 300 --seed 9 --class-map office=room --json");
   ASSERT_EQ(e.code, 0) << e.output;
   const auto j = nlohmann::json::parse(e.output);
   for (const char* key : {"accuracy", "per_class", "confusion", "classes", "n", "skipped"})
@@ -122,7 +93,7 @@ TEST(Tools, TrainThenEvaluateOnASmallMap)
   EXPECT_GT(j["accuracy"].get<double>(), 0.85);
 
   // Unknown ground-truth classes are skipped and counted, not scored: without the class map "office" is unknown.
-  const Result u = run("evaluate", "--model " + model + " --maps " + map + " --samples 200 --seed 9 --json");
+  const ToolResult u = runTool("evaluate", "--model " + model + " --maps " + map + " --samples 200 --seed 9 --json");
   ASSERT_EQ(u.code, 0) << u.output;
   const auto ju = nlohmann::json::parse(u.output);
   EXPECT_GT(ju["skipped"]["unknown_class"].get<int>(), 0);
@@ -133,7 +104,7 @@ TEST(Tools, CorruptModelIsRefusedWithTheFileNamed)
 {
   const std::string path = testing::TempDir() + "tools_corrupt_model.yaml";
   std::ofstream(path) << "format: semantic_places/place_model\nformat_version: 1\nclasses: [a, b\n";
-  const Result r = run("evaluate", "--model " + path + " --maps /nonexistent.yaml");
+  const ToolResult r = runTool("evaluate", "--model " + path + " --maps /nonexistent.yaml");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
 }
@@ -145,8 +116,8 @@ TEST(Tools, ShippedBagAndItsSideCarGiveTheSameEvaluation)
   const std::string data = std::string(PACKAGE_DIR) + "/test/data/sim_run";
   const std::string model = std::string(PACKAGE_DIR) + "/models/laser_360.yaml";
   const std::string cm = " --class-map office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room --json";
-  const Result bag = run("evaluate", "--model " + model + " --bag " + data + ".bag" + cm);
-  const Result jsonl = run("evaluate", "--model " + model + " --scans " + data + ".scans.jsonl" + cm);
+  const ToolResult bag = runTool("evaluate", "--model " + model + " --bag " + data + ".bag" + cm);
+  const ToolResult jsonl = runTool("evaluate", "--model " + model + " --scans " + data + ".scans.jsonl" + cm);
   ASSERT_EQ(bag.code, 0) << bag.output;
   ASSERT_EQ(jsonl.code, 0) << jsonl.output;
   const auto jb = nlohmann::json::parse(bag.output);
@@ -161,23 +132,25 @@ TEST(Tools, ShippedBagAndItsSideCarGiveTheSameEvaluation)
 TEST(Tools, SimulateRunWritesBagAndSideCarOrNothing)
 {
   const std::string dir = testing::TempDir() + "tools_simrun";
-  ASSERT_EQ(run("generate_world", "--seed 5 --style office_corridor --out " + dir + "/world").code, 0);
+  ASSERT_EQ(runTool("generate_world", "--seed 5 --style office_corridor --out " + dir + "/world").code, 0);
   const std::string bag = dir + "/run.bag";
-  const Result r = run("simulate_run", "--world " + dir + "/world --out " + bag + " --duration 5 --seed 2 --camera");
+  const ToolResult r =
+      runTool("simulate_run", "--world " + dir + "/world --out " + bag + " --duration 5 --seed 2 --camera");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(exists(bag));
-  EXPECT_TRUE(exists(dir + "/run.scans.jsonl"));
-  const Result e = run("evaluate", "--model " + std::string(PACKAGE_DIR) + "/models/laser_360.yaml --bag " + bag +
-                                       " --class-map office=room,kitchen=room,toilet=room,lab=room,meeting=room,"
-                                       "printer=room --json");
+  EXPECT_TRUE(fileExists(bag));
+  EXPECT_TRUE(fileExists(dir + "/run.scans.jsonl"));
+  const ToolResult e =
+      runTool("evaluate", "--model " + std::string(PACKAGE_DIR) + "/models/laser_360.yaml --bag " + bag +
+                              " --class-map office=room,kitchen=room,toilet=room,lab=room,meeting=room,"
+                              "printer=room --json");
   ASSERT_EQ(e.code, 0) << e.output;
   EXPECT_EQ(nlohmann::json::parse(e.output)["n"].get<int>(), 50) << "5 s at 10 Hz";
 
   const std::string bad = dir + "/bad.bag";
-  const Result b = run("simulate_run", "--world /nonexistent/world --out " + bad + " --duration 5");
+  const ToolResult b = runTool("simulate_run", "--world /nonexistent/world --out " + bad + " --duration 5");
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.output.find("/nonexistent/world"), std::string::npos) << b.output;
-  EXPECT_FALSE(exists(bad));
+  EXPECT_FALSE(fileExists(bad));
 }
 
 }  // namespace

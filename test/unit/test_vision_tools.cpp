@@ -1,45 +1,22 @@
 // The vision tools as a user runs them: --help, exit code 2 with the bad file named, no partial output.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "tool_test_support.h"
+
 namespace
 {
-struct ToolRun
-{
-  int code = -1;
-  std::string output;
-};
-
-ToolRun runTool(const std::string& args)
-{
-  ToolRun r;
-  const std::string cmd = std::string(TOOLS_DIR) + "/" + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr)
-  {
-    return r;
-  }
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), p) != nullptr)
-  {
-    r.output += buf.data();
-  }
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using semantic_places::test::runTool;
+using semantic_places::test::ToolResult;
 
 TEST(VisionTools, PrintHelp)
 {
   for (const char* tool : {"vision_experiment", "make_image_bag", "bench_vision"})
   {
-    const ToolRun r = runTool(std::string(tool) + " --help");
+    const ToolResult r = runTool(tool, "--help");
     EXPECT_EQ(r.code, 0) << tool << ": " << r.output;
     EXPECT_NE(r.output.find(tool), std::string::npos) << r.output;
   }
@@ -47,10 +24,10 @@ TEST(VisionTools, PrintHelp)
 
 TEST(VisionTools, VisionExperimentNamesAMissingWorld)
 {
-  const ToolRun r = runTool("vision_experiment --worlds /nonexistent/w1 --test-worlds /nonexistent/w2");
+  const ToolResult r = runTool("vision_experiment", "--worlds /nonexistent/w1 --test-worlds /nonexistent/w2");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("/nonexistent/w1"), std::string::npos) << r.output;
-  EXPECT_EQ(runTool("vision_experiment --worlds a --test-worlds b --weak stump").code, 2);
+  EXPECT_EQ(runTool("vision_experiment", "--worlds a --test-worlds b --weak stump").code, 2);
 }
 
 TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
@@ -61,11 +38,11 @@ TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
   std::ofstream(junk) << "hello";
   const std::string out = dir + "/out.bag";
   std::filesystem::remove(out);
-  ToolRun r = runTool("make_image_bag --input " + junk + " --out " + out);
+  ToolResult r = runTool("make_image_bag", "--input " + junk + " --out " + out);
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find(junk), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
-  r = runTool("make_image_bag --input /nonexistent/v.avi --out " + out);
+  r = runTool("make_image_bag", "--input /nonexistent/v.avi --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("/nonexistent/v.avi"), std::string::npos) << r.output;
   const std::string messi = "/usr/share/doc/opencv-doc/examples/data/messi5.jpg";
@@ -73,7 +50,7 @@ TEST(VisionTools, MakeImageBagNamesABadInputAndWritesNothing)
   {
     GTEST_SKIP() << messi << " missing (Debian package opencv-doc)";
   }
-  r = runTool("make_image_bag --input " + messi + " " + messi + " --width 274 --out " + out);
+  r = runTool("make_image_bag", "--input " + messi + " " + messi + " --width 274 --out " + out);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("wrote 2 frames (274 x 171)"), std::string::npos) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out));

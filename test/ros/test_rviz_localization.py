@@ -10,80 +10,35 @@
 The screenshots go next to the test's XML result (build/test_results/semantic_places/).
 """
 import os
-import re
-import shutil
-import subprocess
 import sys
-import tempfile
-import time
-import unittest
 
 import rospy
 import rostest
 from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rviz_screenshot  # noqa: E402 (test/ros is not a package)
+
 PARTICLE_GREEN = (120, 255, 0)  # the PoseArray display's colour in rviz/localization.rviz (chartreuse)
 MAP_FREE_GREY = (192, 192, 192)  # free cells of the Map display (alpha 0.7 over the background), as rendered
 MIN_MAP_PIXELS = 10000
 TOLERANCE = 40  # per channel: antialiased arrow edges still count, the map greys do not
-HISTOGRAM_LINE = re.compile(r'^\s*(\d+):\s*\(\s*(\d+),\s*(\d+),\s*(\d+)')
-
-
-def results_dir():
-    for arg in sys.argv:
-        if arg.startswith('--gtest_output=xml:'):
-            return os.path.dirname(arg[len('--gtest_output=xml:'):])
-    return tempfile.gettempdir()
 
 
 def colour_pixels(png):
     """Pixels near the particle green and near the map's free grey in png (ImageMagick histogram)."""
-    out = subprocess.run(['convert', png, '-alpha', 'off', '-depth', '8', '-format', '%c', 'histogram:info:-'],
-                         check=True, capture_output=True, text=True).stdout
     counts = {'particles': 0, 'map': 0}
-    for line in out.splitlines():
-        m = HISTOGRAM_LINE.match(line)
-        if not m:
-            continue
-        n, rgb = int(m.group(1)), tuple(int(v) for v in m.group(2, 3, 4))
-        if all(abs(a - b) <= TOLERANCE for a, b in zip(rgb, PARTICLE_GREEN)):
+    for n, rgb in rviz_screenshot.colour_histogram(png):
+        if rviz_screenshot.near(rgb, PARTICLE_GREEN, TOLERANCE):
             counts['particles'] += n
-        if all(abs(a - b) <= 8 for a, b in zip(rgb, MAP_FREE_GREY)):
+        if rviz_screenshot.near(rgb, MAP_FREE_GREY, 8):
             counts['map'] += n
     return counts
 
 
-class RvizLocalization(unittest.TestCase):
+class RvizLocalization(rviz_screenshot.RvizScreenshotTest):
 
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix='rviz_localization_')
-        self.out = results_dir()
-        os.makedirs(self.out, exist_ok=True)
-        self.rviz = None
-
-    def tearDown(self):
-        self.stopRviz()
-        shutil.rmtree(self.tmp, ignore_errors=True)
-
-    def startRviz(self, config):
-        env = dict(os.environ, HOME=self.tmp)  # rviz keeps its settings in ~/.rviz: not in the user's home
-        log = open(os.path.join(self.tmp, 'rviz.log'), 'ab')
-        self.rviz = subprocess.Popen(['rviz', '-d', config], env=env, stdout=log, stderr=subprocess.STDOUT)
-
-    def stopRviz(self):
-        if self.rviz is not None and self.rviz.poll() is None:
-            self.rviz.terminate()
-            try:
-                self.rviz.wait(5.0)
-            except subprocess.TimeoutExpired:
-                self.rviz.kill()
-                self.rviz.wait()
-        self.rviz = None
-
-    def shoot(self, name):
-        path = os.path.join(self.out, name)
-        subprocess.run(['import', '-window', 'root', path], check=True, timeout=10)
-        return path
+    TMP_PREFIX = 'rviz_localization_'
 
     def test_rviz_renders_particle_cloud(self):
         config = rospy.get_param('~config')
@@ -101,37 +56,16 @@ class RvizLocalization(unittest.TestCase):
         self.assertEqual(pose.header.frame_id, 'map')
 
         # 2. rviz with the shipped config.
-        start = time.time()
-        self.startRviz(config)
-        counts, shot = None, None
-        while time.time() - start < 25.0:
-            time.sleep(2.0)
-            self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-            shot = self.shoot(self.shot_name + '.png')
-            counts = colour_pixels(shot)
-            if counts['particles'] >= min_pixels and counts['map'] >= MIN_MAP_PIXELS:
-                break
-        elapsed = time.time() - start
-        self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-        self.stopRviz()
+        counts, shot, elapsed = self.shootUntil(
+            config, self.shot_name + '.png', colour_pixels,
+            lambda c: c['particles'] >= min_pixels and c['map'] >= MIN_MAP_PIXELS, 25.0)
         rospy.loginfo('particles shot %s after %.1f s: pixels %s', shot, elapsed, counts)
         self.assertGreaterEqual(counts['map'], MIN_MAP_PIXELS, 'rviz shows no map (%s) in %s' % (counts, shot))
         self.assertGreaterEqual(counts['particles'], min_pixels,
                                 'rviz shows no particle cloud (%s) in %s' % (counts, shot))
 
         # 3. Control: the same config and scene without the PoseArray display.
-        with open(config) as f:
-            text_cfg = f.read()
-        control_text = re.sub(r'(Class: rviz/PoseArray\n(?:\s+.*\n)*?\s+Enabled: )true', r'\1false', text_cfg)
-        self.assertNotEqual(control_text, text_cfg, 'no enabled rviz/PoseArray display in %s' % config)
-        control = os.path.join(self.tmp, 'control.rviz')
-        with open(control, 'w') as f:
-            f.write(control_text)
-        self.startRviz(control)
-        time.sleep(elapsed + 4.0)
-        self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
-        control_shot = self.shoot(self.shot_name + '_control.png')
-        self.stopRviz()
+        control_shot = self.shootControl(config, 'rviz/PoseArray', self.shot_name + '_control.png', elapsed + 4.0)
         control_counts = colour_pixels(control_shot)
         rospy.loginfo('control shot %s: pixels %s', control_shot, control_counts)
         self.assertGreaterEqual(control_counts['map'], MIN_MAP_PIXELS,

@@ -10,17 +10,15 @@
 The screenshots go next to the test's XML result (build/test_results/semantic_places/).
 """
 import os
-import re
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
-import unittest
 
 import rospy
 import rostest
 from visualization_msgs.msg import Marker, MarkerArray
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rviz_screenshot  # noqa: E402 (test/ros is not a package)
 
 # The palette of config/place_classifier.yaml, 8-bit sRGB (round(255 * value)).
 PALETTE = {
@@ -31,29 +29,15 @@ PALETTE = {
 SCAN_ORANGE = (255, 80, 0)  # the LaserScan display's colour in rviz/semantic_places.rviz
 MIN_SCAN_PIXELS = 50
 TOLERANCE = 40  # per channel: antialiased edges of the points and text still count, the scan orange does not
-HISTOGRAM_LINE = re.compile(r'^\s*(\d+):\s*\(\s*(\d+),\s*(\d+),\s*(\d+)')
-
-
-def results_dir():
-    for arg in sys.argv:
-        if arg.startswith('--gtest_output=xml:'):
-            return os.path.dirname(arg[len('--gtest_output=xml:'):])
-    return tempfile.gettempdir()
 
 
 def palette_pixels(png):
     """Pixels near each palette colour in png (ImageMagick histogram: one line per distinct colour)."""
-    out = subprocess.run(['convert', png, '-alpha', 'off', '-depth', '8', '-format', '%c', 'histogram:info:-'],
-                         check=True, capture_output=True, text=True).stdout
     counts = {name: 0 for name in PALETTE}
     counts['scan'] = 0
-    for line in out.splitlines():
-        m = HISTOGRAM_LINE.match(line)
-        if not m:
-            continue
-        n, rgb = int(m.group(1)), tuple(int(v) for v in m.group(2, 3, 4))
+    for n, rgb in rviz_screenshot.colour_histogram(png):
         for name, ref in list(PALETTE.items()) + [('scan', SCAN_ORANGE)]:
-            if all(abs(a - b) <= TOLERANCE for a, b in zip(rgb, ref)):
+            if rviz_screenshot.near(rgb, ref, TOLERANCE):
                 counts[name] += n
     return counts
 
@@ -63,37 +47,9 @@ def marker_pixels(counts):
     return max(counts[name] for name in PALETTE)
 
 
-class RvizMarkers(unittest.TestCase):
+class RvizMarkers(rviz_screenshot.RvizScreenshotTest):
 
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix='rviz_markers_')
-        self.out = results_dir()
-        os.makedirs(self.out, exist_ok=True)
-        self.rviz = None
-
-    def tearDown(self):
-        self.stopRviz()
-        shutil.rmtree(self.tmp, ignore_errors=True)
-
-    def startRviz(self, config):
-        env = dict(os.environ, HOME=self.tmp)  # rviz keeps its settings in ~/.rviz: not in the user's home
-        log = open(os.path.join(self.tmp, 'rviz.log'), 'ab')
-        self.rviz = subprocess.Popen(['rviz', '-d', config], env=env, stdout=log, stderr=subprocess.STDOUT)
-
-    def stopRviz(self):
-        if self.rviz is not None and self.rviz.poll() is None:
-            self.rviz.terminate()
-            try:
-                self.rviz.wait(5.0)
-            except subprocess.TimeoutExpired:
-                self.rviz.kill()
-                self.rviz.wait()
-        self.rviz = None
-
-    def shoot(self, name):
-        path = os.path.join(self.out, name)
-        subprocess.run(['import', '-window', 'root', path], check=True, timeout=10)
-        return path
+    TMP_PREFIX = 'rviz_markers_'
 
     def test_rviz_renders_place_markers(self):
         config = rospy.get_param('~config')
@@ -124,37 +80,16 @@ class RvizMarkers(unittest.TestCase):
             self.assertIn(rgb, PALETTE.values())
 
         # 2. rviz with the shipped config.
-        start = time.time()
-        self.startRviz(config)
-        counts, shot = None, None
-        while time.time() - start < 25.0:
-            time.sleep(2.0)
-            self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-            shot = self.shoot('rviz_markers.png')
-            counts = palette_pixels(shot)
-            if marker_pixels(counts) >= min_pixels and counts['scan'] >= MIN_SCAN_PIXELS:
-                break
-        elapsed = time.time() - start
-        self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-        self.stopRviz()
+        counts, shot, elapsed = self.shootUntil(
+            config, 'rviz_markers.png', palette_pixels,
+            lambda c: marker_pixels(c) >= min_pixels and c['scan'] >= MIN_SCAN_PIXELS, 25.0)
         rospy.loginfo('markers shot %s after %.1f s: palette pixels %s', shot, elapsed, counts)
         self.assertGreaterEqual(counts['scan'], MIN_SCAN_PIXELS, 'rviz shows no scan (%s) in %s' % (counts, shot))
         self.assertGreaterEqual(marker_pixels(counts), min_pixels,
                                 'rviz shows no place_markers colours (%s) in %s' % (counts, shot))
 
         # 3. Control: the same config and scene without the marker display.
-        with open(config) as f:
-            text_cfg = f.read()
-        control_text = re.sub(r'(Class: rviz/MarkerArray\n(?:\s+.*\n)*?\s+Enabled: )true', r'\1false', text_cfg)
-        self.assertNotEqual(control_text, text_cfg, 'no enabled rviz/MarkerArray display in %s' % config)
-        control = os.path.join(self.tmp, 'control.rviz')
-        with open(control, 'w') as f:
-            f.write(control_text)
-        self.startRviz(control)
-        time.sleep(elapsed + 4.0)
-        self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
-        control_shot = self.shoot('rviz_markers_control.png')
-        self.stopRviz()
+        control_shot = self.shootControl(config, 'rviz/MarkerArray', 'rviz_markers_control.png', elapsed + 4.0)
         control_counts = palette_pixels(control_shot)
         rospy.loginfo('control shot %s: palette pixels %s', control_shot, control_counts)
         self.assertGreaterEqual(control_counts['scan'], MIN_SCAN_PIXELS,

@@ -9,75 +9,31 @@
 The screenshots go next to the test's XML result (build/test_results/semantic_places/).
 """
 import os
-import re
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
-import unittest
 
 import rospy
 import rostest
 from visualization_msgs.msg import Marker, MarkerArray
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rviz_screenshot  # noqa: E402 (test/ros is not a package)
+
 TOLERANCE = 40  # per channel
-HISTOGRAM_LINE = re.compile(r'^\s*(\d+):\s*\(\s*(\d+),\s*(\d+),\s*(\d+)')
-
-
-def results_dir():
-    for arg in sys.argv:
-        if arg.startswith('--gtest_output=xml:'):
-            return os.path.dirname(arg[len('--gtest_output=xml:'):])
-    return tempfile.gettempdir()
 
 
 def colour_pixels(png, colours):
     """Pixels within TOLERANCE of any of colours (ImageMagick histogram: one line per distinct colour)."""
-    out = subprocess.run(['convert', png, '-alpha', 'off', '-depth', '8', '-format', '%c', 'histogram:info:-'],
-                         check=True, capture_output=True, text=True).stdout
     total = 0
-    for line in out.splitlines():
-        m = HISTOGRAM_LINE.match(line)
-        if not m:
-            continue
-        n, rgb = int(m.group(1)), tuple(int(v) for v in m.group(2, 3, 4))
-        if any(all(abs(a - b) <= TOLERANCE for a, b in zip(rgb, ref)) for ref in colours):
+    for n, rgb in rviz_screenshot.colour_histogram(png):
+        if any(rviz_screenshot.near(rgb, ref, TOLERANCE) for ref in colours):
             total += n
     return total
 
 
-class SemanticMapRviz(unittest.TestCase):
+class SemanticMapRviz(rviz_screenshot.RvizScreenshotTest):
 
-    def setUp(self):
-        self.tmp = tempfile.mkdtemp(prefix='semantic_map_rviz_')
-        self.out = results_dir()
-        os.makedirs(self.out, exist_ok=True)
-        self.rviz = None
-
-    def tearDown(self):
-        self.stopRviz()
-        shutil.rmtree(self.tmp, ignore_errors=True)
-
-    def startRviz(self, config):
-        env = dict(os.environ, HOME=self.tmp)  # rviz keeps its settings in ~/.rviz: not in the user's home
-        log = open(os.path.join(self.tmp, 'rviz.log'), 'ab')
-        self.rviz = subprocess.Popen(['rviz', '-d', config], env=env, stdout=log, stderr=subprocess.STDOUT)
-
-    def stopRviz(self):
-        if self.rviz is not None and self.rviz.poll() is None:
-            self.rviz.terminate()
-            try:
-                self.rviz.wait(5.0)
-            except subprocess.TimeoutExpired:
-                self.rviz.kill()
-                self.rviz.wait()
-        self.rviz = None
-
-    def shoot(self, name):
-        path = os.path.join(self.out, name)
-        subprocess.run(['import', '-window', 'root', path], check=True, timeout=10)
-        return path
+    TMP_PREFIX = 'semantic_map_rviz_'
 
     def test_rviz_renders_room_labels(self):
         config = rospy.get_param('~config')
@@ -102,34 +58,12 @@ class SemanticMapRviz(unittest.TestCase):
         self.assertTrue(colours, 'no labelled room with an outline in /labels within 30 s')
 
         # 2. rviz with the shipped config.
-        start = time.time()
-        self.startRviz(config)
-        count, shot = 0, None
-        while time.time() - start < 20.0:
-            time.sleep(2.0)
-            self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-            shot = self.shoot('semantic_map_rviz.png')
-            count = colour_pixels(shot, colours)
-            if count >= 2 * min_pixels:
-                break
-        elapsed = time.time() - start
-        self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-        self.stopRviz()
+        count, shot, elapsed = self.shootUntil(config, 'semantic_map_rviz.png', lambda p: colour_pixels(p, colours),
+                                               lambda c: c >= 2 * min_pixels, 20.0)
         rospy.loginfo('labels shot %s after %.1f s: %d pixels of %s', shot, elapsed, count, sorted(colours))
 
         # 3. Control: the same config without the marker display.
-        with open(config) as f:
-            text_cfg = f.read()
-        control_text = re.sub(r'(Class: rviz/MarkerArray\n(?:\s+.*\n)*?\s+Enabled: )true', r'\1false', text_cfg)
-        self.assertNotEqual(control_text, text_cfg, 'no enabled rviz/MarkerArray display in %s' % config)
-        control = os.path.join(self.tmp, 'control.rviz')
-        with open(control, 'w') as f:
-            f.write(control_text)
-        self.startRviz(control)
-        time.sleep(elapsed + 4.0)
-        self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
-        control_shot = self.shoot('semantic_map_rviz_control.png')
-        self.stopRviz()
+        control_shot = self.shootControl(config, 'rviz/MarkerArray', 'semantic_map_rviz_control.png', elapsed + 4.0)
         control_count = colour_pixels(control_shot, colours)
         rospy.loginfo('control shot %s: %d pixels', control_shot, control_count)
         self.assertGreaterEqual(count - control_count, min_pixels,

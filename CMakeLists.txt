@@ -163,6 +163,30 @@ foreach(bench ${SEMANTIC_PLACES_BENCHMARKS})
 endforeach()
 
 # =====================================================================================================================
+# Replaying any bag offline into a report (issue 9 item 3): the replay_report tool and its tests.
+# [replay begin]
+add_executable(replay_report src/tools/replay_report.cpp)
+# Where the tool finds the default models (laser_180 / laser_360): the source tree (devel space), then the install space.
+target_compile_definitions(replay_report PRIVATE SEMANTIC_PLACES_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  SEMANTIC_PLACES_INSTALL_MODELS_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
+target_include_directories(replay_report SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(replay_report ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_ros
+  ${PROJECT_NAME}_core ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
+add_dependencies(replay_report ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS replay_report
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  # The tool as a user runs it: --help, exit 2 on a missing bag, a report on test/data/sim_run.bag, the real bags.
+  catkin_add_gtest(test_replay_report test/unit/test_replay_report.cpp)
+  target_compile_definitions(test_replay_report PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_replay_report nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(test_replay_report replay_report)
+endif()
+# [replay end]
+
+# =====================================================================================================================
 # Semantic particle-filter localization (issue 5): ROS-free MRPT extension library, nodelet library, tools, tests.
 # [localization begin]
 find_package(mrpt-slam REQUIRED)

@@ -73,3 +73,12 @@ bench: deps build
 
 clean:
 	rm -rf $(WS)
+
+# make replay BAG=your.bag [MODEL=m.yaml] [MAP=labelled_map.yaml] [OUT=dir]: the offline report of any LaserScan bag
+# (timeline.png, path.png, semantic_map.png with MAP, report.json/.md; README "Replaying your own bag").
+.PHONY: replay
+OUT ?= $(CURDIR)/replay_out
+replay: build
+	@test -n "$(BAG)" || { echo "usage: make replay BAG=path.bag [MODEL=m.yaml] [MAP=map.yaml] [OUT=dir]"; exit 2; }
+	$(SETUP) && $(WS)/devel/lib/semantic_places/replay_report --bag $(abspath $(BAG)) --out $(abspath $(OUT)) \
+	  $(if $(MODEL),--model $(abspath $(MODEL))) $(if $(MAP),--map $(abspath $(MAP)))

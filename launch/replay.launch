@@ -6,8 +6,8 @@
      Use models/laser_180.yaml (model:=...) for a laser of <= 200 deg. The offline report (timeline, path, semantic
      map, counts, accuracy) is `make replay BAG=your.bag`; README "Replaying your own bag" lists its options. -->
 <launch>
-  <!-- The bag to play (required). -->
-  <arg name="bag"/>
+  <!-- The bag to play (default: the shipped simulated run). -->
+  <arg name="bag" default="$(find semantic_places)/test/data/sim_run.bag"/>
   <!-- Its sensor_msgs/LaserScan topic. -->
   <arg name="scan" default="/scan"/>
   <!-- Place model (laser_360 for a 360 deg laser, laser_180 for <= 200 deg). -->

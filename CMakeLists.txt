@@ -183,6 +183,8 @@ if(CATKIN_ENABLE_TESTING)
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_replay_report nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(test_replay_report replay_report)
+  # launch/replay.launch with a map: the classifier and the localizer publish on the shipped bag.
+  add_rostest(test/rostest/replay.test DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_localization_nodelets)
 endif()
 # [replay end]
 

@@ -615,7 +615,7 @@ if(CATKIN_ENABLE_TESTING)
   # launch/demo.launch (make demo): the PlaceAccuracy node's final report on the shipped bag.
   add_rostest(test/rostest/demo.test DEPENDENCIES ${PROJECT_NAME}_nodelets place_accuracy_node)
   # launch/semantic_places.launch: the whole system in one manager on the shipped bag; its rviz config under Xvfb.
-  add_rostest(test/rostest/semantic_places.test DEPENDENCIES ${PROJECT_NAME}_nodelets
+  add_rostest(test/rostest/whole_system.test DEPENDENCIES ${PROJECT_NAME}_nodelets
     ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_vision_nodelets
     ${PROJECT_NAME}_fusion_nodelets)
   add_rostest(test/rostest/rviz_system.test DEPENDENCIES ${PROJECT_NAME}_localization_nodelets)

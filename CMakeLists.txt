@@ -58,7 +58,8 @@ add_service_files(FILES GetPlace.srv LoadMap.srv SaveMap.srv)
 #   [localization messages]
 generate_messages(DEPENDENCIES geometry_msgs sensor_msgs std_msgs)
 # Live-tunable parameters (cfg/*.cfg -> <pkg>/<Name>Config.h); before catkin_package().
-generate_dynamic_reconfigure_options(cfg/PlaceClassifier.cfg)
+generate_dynamic_reconfigure_options(cfg/PlaceClassifier.cfg cfg/DoorDetectorReconfigure.cfg
+  cfg/SemanticFusion.cfg cfg/SemanticLocalization.cfg)
 
 # Test frameworks, found once for every area's tests below (gtest, rostest, roslaunch file checks).
 if(CATKIN_ENABLE_TESTING)
@@ -217,7 +218,7 @@ target_include_directories(${PROJECT_NAME}_localization_nodelets SYSTEM PRIVATE 
 target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_localization ${PROJECT_NAME}_pose_clusters
   ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_localization_nodelets ${catkin_EXPORTED_TARGETS}
-  ${PROJECT_NAME}_generate_messages_cpp)
+  ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 set_target_properties(${PROJECT_NAME}_localization_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 add_executable(semantic_localization_node src/nodes/semantic_localization_node.cpp)
 target_include_directories(semantic_localization_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -245,7 +246,7 @@ if(CATKIN_ENABLE_TESTING)
     ${PROJECT_NAME}_nodelets)
   add_rostest(test/rostest/localization_global.test DEPENDENCIES test_localization)
   # The node: amcl_pose, particlecloud and map with good parameters, a fatal stop (no amcl_pose) on a bad one.
-  add_rostest(test/rostest/localization_interface.test DEPENDENCIES semantic_localization_node)
+  add_rostest(test/rostest/localization_interface.test DEPENDENCIES semantic_localization_node test_localization)
   # rviz with rviz/localization.rviz under Xvfb: the particle cloud is on the screenshot.
   add_rostest(test/rostest/rviz_localization.test DEPENDENCIES ${PROJECT_NAME}_localization_nodelets
     ${PROJECT_NAME}_nodelets)
@@ -280,7 +281,8 @@ target_link_libraries(detect_doors ${PCL_LIBRARIES})
 add_library(${PROJECT_NAME}_door_nodelets src/nodelets/door_detector_nodelet.cpp)
 target_include_directories(${PROJECT_NAME}_door_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_doors ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_door_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(${PROJECT_NAME}_door_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+  ${PROJECT_NAME}_gencfg)
 set_target_properties(${PROJECT_NAME}_door_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 add_executable(door_detector_node src/nodes/door_detector_node.cpp)
 target_include_directories(door_detector_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
@@ -483,7 +485,8 @@ add_library(${PROJECT_NAME}_fusion_nodelets src/nodelets/semantic_fusion_nodelet
 target_include_directories(${PROJECT_NAME}_fusion_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_fusion_nodelets ${PROJECT_NAME}_fusion ${PROJECT_NAME}_segmentation
   ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_fusion_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(${PROJECT_NAME}_fusion_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp
+  ${PROJECT_NAME}_gencfg)
 set_target_properties(${PROJECT_NAME}_fusion_nodelets PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 add_executable(semantic_fusion_node src/nodes/semantic_fusion_node.cpp)
 target_include_directories(semantic_fusion_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})

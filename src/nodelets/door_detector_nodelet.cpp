@@ -6,10 +6,12 @@
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
+#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <semantic_places/DoorDetections.h>
+#include <semantic_places/DoorDetectorReconfigureConfig.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -19,6 +21,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Geometry>
+#include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -43,8 +46,15 @@ private:
   void depthCb(const sensor_msgs::Image::ConstPtr& image, const sensor_msgs::CameraInfo::ConstPtr& info);
   void process(const std_msgs::Header& header, const CloudView& view, const ros::WallTime& start);
   void processingDiagnostic(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  /// dynamic_reconfigure (cfg/DoorDetectorReconfigure.cfg): widths and thresholds; a failed cross check keeps the
+  /// detector.
+  void reconfigureCb(semantic_places::DoorDetectorReconfigureConfig& config, uint32_t level);
 
-  std::unique_ptr<DoorDetector> detector_;
+  std::mutex detector_mutex_;  ///< guards detector_ (replaced by reconfigureCb)
+  std::shared_ptr<const DoorDetector> detector_;
+  using ReconfigureServer = dynamic_reconfigure::Server<semantic_places::DoorDetectorReconfigureConfig>;
+  std::unique_ptr<ReconfigureServer> reconfigure_server_;
+  boost::recursive_mutex reconfigure_mutex_;
   std::string map_frame_;
   bool use_depth_image_ = false;
   double tf_timeout_ = 0.05;
@@ -129,8 +139,34 @@ bool DoorDetectorNodelet::loadParameters(ros::NodeHandle& pnh)
     NODELET_FATAL("parameter ~%s; not subscribing", error.c_str());
     return false;
   }
-  detector_ = std::make_unique<DoorDetector>(config);
+  detector_ = std::make_shared<const DoorDetector>(config);
   return true;
+}
+
+void DoorDetectorNodelet::reconfigureCb(semantic_places::DoorDetectorReconfigureConfig& config, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(detector_mutex_);
+  DoorDetectorConfig next = detector_->config();
+  next.min_width = config.min_width;
+  next.max_width = config.max_width;
+  next.width_tolerance = config.width_tolerance;
+  next.max_front_fraction = config.max_front_fraction;
+  next.min_confidence = config.min_confidence;
+  std::string error;
+  if (!next.validate(&error))
+  {
+    NODELET_ERROR("reconfigure refused, detector unchanged: %s", error.c_str());
+    const DoorDetectorConfig& now = detector_->config();
+    config.min_width = now.min_width;  // the echo shows the settings in use
+    config.max_width = now.max_width;
+    config.width_tolerance = now.width_tolerance;
+    config.max_front_fraction = now.max_front_fraction;
+    config.min_confidence = now.min_confidence;
+    return;
+  }
+  detector_ = std::make_shared<const DoorDetector>(next);
+  NODELET_INFO("door detector: widths %.2f-%.2f m (tolerance %.2f m), max front fraction %.2f, min confidence %.2f",
+               next.min_width, next.max_width, next.width_tolerance, next.max_front_fraction, next.min_confidence);
 }
 
 void DoorDetectorNodelet::onInit()
@@ -141,6 +177,11 @@ void DoorDetectorNodelet::onInit()
   {
     return;
   }
+  // The server reads the ~ parameters of cfg/DoorDetectorReconfigure.cfg (already validated above) and calls
+  // reconfigureCb.
+  reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
+  reconfigure_server_->setCallback([this](semantic_places::DoorDetectorReconfigureConfig& config, uint32_t level)
+                                   { reconfigureCb(config, level); });
   if (!map_frame_.empty())
   {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
@@ -242,7 +283,12 @@ void DoorDetectorNodelet::depthCb(const sensor_msgs::Image::ConstPtr& image,
 
 void DoorDetectorNodelet::process(const std_msgs::Header& header, const CloudView& view, const ros::WallTime& start)
 {
-  const std::vector<DetectedDoor> doors = detector_->detect(view);
+  std::shared_ptr<const DoorDetector> detector;
+  {
+    std::lock_guard<std::mutex> lock(detector_mutex_);
+    detector = detector_;
+  }
+  const std::vector<DetectedDoor> doors = detector->detect(view);
   // Output frame: the map frame when tf has the transform at the frame's stamp, else the sensor's.
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   std::string frame = header.frame_id;

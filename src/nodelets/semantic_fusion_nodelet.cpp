@@ -6,6 +6,7 @@
 // `labels` (visualization_msgs/MarkerArray) and `segmentation`; services ~get_place, ~save_map, ~load_map.
 // Thin glue over core/semantic_map.h and core/room_segmentation.h.
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PointStamped.h>
 #include <map_msgs/OccupancyGridUpdate.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -17,6 +18,7 @@
 #include <semantic_places/ObjectDetections.h>
 #include <semantic_places/PlaceClassification.h>
 #include <semantic_places/SaveMap.h>
+#include <semantic_places/SemanticFusionConfig.h>
 #include <semantic_places/core/room_segmentation.h>
 #include <semantic_places/core/semantic_map.h>
 #include <std_msgs/ColorRGBA.h>
@@ -26,10 +28,14 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <unistd.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -100,6 +106,8 @@ private:
   void diagnostics(diagnostic_updater::DiagnosticStatusWrapper& stat);
 
   void segment();  // with mutex_ held
+  /// dynamic_reconfigure (cfg/SemanticFusion.cfg): rebuilds the map with the new settings and re-fuses its evidence.
+  void reconfigureCb(semantic_places::SemanticFusionConfig& config, uint32_t level);
   void publishFull();
   void publishUpdate(const DirtyRect& rect);
   void publishSegmentation();
@@ -108,6 +116,10 @@ private:
 
   std::mutex mutex_;
   std::unique_ptr<SemanticMap> map_;
+  MassTable mass_table_;  ///< as loaded (SemanticMap drops types below min_object_mass from its copy)
+  using ReconfigureServer = dynamic_reconfigure::Server<semantic_places::SemanticFusionConfig>;
+  std::unique_ptr<ReconfigureServer> reconfigure_server_;
+  boost::recursive_mutex reconfigure_mutex_;
   SegmentationConfig seg_config_;
   std::string map_frame_ = "map";
   std::string base_frame_ = "base_link";
@@ -242,6 +254,7 @@ bool SemanticFusionNodelet::readParameters(ros::NodeHandle& pnh)
   try
   {
     map_ = std::make_unique<SemanticMap>(masses, fc);
+    mass_table_ = masses;
   }
   catch (const std::invalid_argument& e)
   {
@@ -297,6 +310,16 @@ void SemanticFusionNodelet::onInit()
   doors_sub_ = nh.subscribe("doors", 20, &SemanticFusionNodelet::doorsCallback, this);
   place_sub_ = nh.subscribe("place", 50, &SemanticFusionNodelet::placeCallback, this);
   timer_ = nh.createWallTimer(ros::WallDuration(0.5), &SemanticFusionNodelet::timerCallback, this);
+  // The server reads the ~ parameters of cfg/SemanticFusion.cfg: set them to the values in use (validated above) so
+  // that a parameter left at the code's default is not replaced by the .cfg's default.
+  const FusionConfig& fc = map_->config();
+  pnh.setParam("place_weight", fc.place_weight);
+  pnh.setParam("place_n0", fc.place_n0);
+  pnh.setParam("min_sightings", fc.min_sightings);
+  pnh.setParam("min_object_mass", fc.min_object_mass);
+  reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
+  reconfigure_server_->setCallback([this](semantic_places::SemanticFusionConfig& config, uint32_t level)
+                                   { reconfigureCb(config, level); });
   NODELET_INFO("SemanticFusion: %zu classes, %zu object types, waiting for the map", classes.size(),
                map_->masses().objects.size());
 }
@@ -333,6 +356,64 @@ void SemanticFusionNodelet::mapCallback(const nav_msgs::OccupancyGrid::ConstPtr&
   grid_.origin_y = msg->info.origin.position.y;
   grid_.origin_yaw = yawOf(msg->info.origin.orientation);
   segment();
+}
+
+void SemanticFusionNodelet::reconfigureCb(semantic_places::SemanticFusionConfig& config, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const FusionConfig& now = map_->config();
+  FusionConfig next = now;
+  next.place_weight = config.place_weight;
+  next.place_n0 = config.place_n0;
+  next.min_sightings = config.min_sightings;
+  next.min_object_mass = config.min_object_mass;
+  const auto keep = [&]()
+  {
+    config.place_weight = now.place_weight;  // the echo shows the settings in use
+    config.place_n0 = now.place_n0;
+    config.min_sightings = now.min_sightings;
+    config.min_object_mass = now.min_object_mass;
+  };
+  if (next.place_weight == now.place_weight && next.place_n0 == now.place_n0 &&
+      next.min_sightings == now.min_sightings && next.min_object_mass == now.min_object_mass)
+  {
+    return;  // the server's first call at start, or nothing changed
+  }
+  std::string error;
+  std::unique_ptr<SemanticMap> rebuilt;
+  try
+  {
+    rebuilt = std::make_unique<SemanticMap>(mass_table_, next);  // validates next
+  }
+  catch (const std::invalid_argument& e)
+  {
+    NODELET_ERROR("reconfigure refused, fusion unchanged: %s", e.what());
+    keep();
+    return;
+  }
+  // SemanticMap has no setter for its settings: carry the evidence over through save() / load(), which re-fuses it
+  // under the new settings.
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("semantic_fusion_reconfigure_" + std::to_string(::getpid()) + ".yaml");
+  const bool carried = map_->save(tmp.string(), &error) && rebuilt->load(tmp.string(), &error);
+  std::error_code ignored;
+  std::filesystem::remove(tmp, ignored);
+  if (!carried)
+  {
+    NODELET_ERROR("reconfigure refused, fusion unchanged: carrying the evidence over failed: %s", error.c_str());
+    keep();
+    return;
+  }
+  map_ = std::move(rebuilt);
+  NODELET_INFO(
+      "fusion: place_weight %g, place_n0 %g, min_sightings %d, min_object_mass %g (%zu object types); "
+      "evidence re-fused",
+      next.place_weight, next.place_n0, next.min_sightings, next.min_object_mass, map_->masses().objects.size());
+  if (grid_msg_ != nullptr)
+  {
+    segment();  // sets the rooms of the new map (re-fusing) and publishes the layers
+    publishLabels();
+  }
 }
 
 void SemanticFusionNodelet::segment()

@@ -6,6 +6,7 @@
 // `request_nomotion_update` out. The filter steps on scans (update_min_d / update_min_a of odometry, as amcl);
 // each step fuses the newest place classification not older than ~place_max_age.
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -14,6 +15,7 @@
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <semantic_places/PlaceClassification.h>
+#include <semantic_places/SemanticLocalizationConfig.h>
 #include <semantic_places/core/class_map.h>
 #include <semantic_places/core/labelled_map.h>
 #include <semantic_places/core/place_model.h>
@@ -30,9 +32,11 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/thread/recursive_mutex.hpp>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -107,6 +111,9 @@ private:
   /// with a reason in *error (MRPT exceptions included).
   template <typename Map>
   bool startFilter(const Map& map, std::string* error);
+  /// dynamic_reconfigure (cfg/SemanticLocalization.cfg): re-initialises the filter with the new settings (the core
+  /// has no setter) and redraws the particles around the current estimate.
+  void reconfigureCb(semantic_places::SemanticLocalizationConfig& config, uint32_t level);
 
   void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
@@ -135,6 +142,11 @@ private:
   PlaceObservationModel observation_model_;
   std::map<std::string, std::string> class_map_;
   bool filter_ready_ = false;
+  /// Re-runs localizer_.init() on the map of the last startFilter() with config_ (for reconfigureCb).
+  std::function<bool(std::string*)> reinit_;
+  using ReconfigureServer = dynamic_reconfigure::Server<semantic_places::SemanticLocalizationConfig>;
+  std::unique_ptr<ReconfigureServer> reconfigure_server_;
+  boost::recursive_mutex reconfigure_mutex_;
 
   // Parameters (names and defaults of amcl where it has them).
   std::string odom_frame_ = "odom";
@@ -302,6 +314,20 @@ void SemanticLocalizationNodelet::onInit()
   initial_pose_sub_ = nh.subscribe("initialpose", 2, &SemanticLocalizationNodelet::initialPoseCb, this);
   global_srv_ = nh.advertiseService("global_localization", &SemanticLocalizationNodelet::globalLocalizationCb, this);
   nomotion_srv_ = nh.advertiseService("request_nomotion_update", &SemanticLocalizationNodelet::nomotionUpdateCb, this);
+  // The server reads the ~ parameters of cfg/SemanticLocalization.cfg: set them to the values in use (validated
+  // above) so that a parameter left at the code's default is not replaced by the .cfg's default.
+  pnh.setParam("odom_alpha1", config_.odom_alpha1);
+  pnh.setParam("odom_alpha2", config_.odom_alpha2);
+  pnh.setParam("odom_alpha3", config_.odom_alpha3);
+  pnh.setParam("odom_alpha4", config_.odom_alpha4);
+  pnh.setParam("semantic_alpha", config_.semantic_alpha);
+  pnh.setParam("semantic_epsilon", config_.semantic_epsilon);
+  pnh.setParam("laser_alpha", config_.laser_alpha);
+  pnh.setParam("update_min_d", config_.update_min_d);
+  pnh.setParam("update_min_a", config_.update_min_a);
+  reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
+  reconfigure_server_->setCallback([this](semantic_places::SemanticLocalizationConfig& config, uint32_t level)
+                                   { reconfigureCb(config, level); });
   std::lock_guard<std::mutex> lock(mutex_);
   if (filter_ready_)
   {
@@ -547,10 +573,101 @@ bool SemanticLocalizationNodelet::startFilter(const Map& map, std::string* error
     *error = e.what();
     return false;
   }
+  auto kept = std::make_shared<const Map>(map);
+  reinit_ = [this, kept](std::string* why)
+  { return localizer_.init(*kept, observation_model_, config_, why, class_map_); };
   filter_ready_ = true;
   force_update_ = true;
   have_map_to_odom_ = false;
   return true;
+}
+
+void SemanticLocalizationNodelet::reconfigureCb(semantic_places::SemanticLocalizationConfig& config, uint32_t /*level*/)
+{
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SemanticLocalizerConfig previous = config_;
+  SemanticLocalizerConfig next = config_;
+  next.odom_alpha1 = config.odom_alpha1;
+  next.odom_alpha2 = config.odom_alpha2;
+  next.odom_alpha3 = config.odom_alpha3;
+  next.odom_alpha4 = config.odom_alpha4;
+  next.semantic_alpha = config.semantic_alpha;
+  next.semantic_epsilon = config.semantic_epsilon;
+  next.laser_alpha = config.laser_alpha;
+  next.update_min_d = config.update_min_d;
+  next.update_min_a = config.update_min_a;
+  const auto keep = [&]()
+  {
+    config.odom_alpha1 = config_.odom_alpha1;  // the echo shows the settings in use
+    config.odom_alpha2 = config_.odom_alpha2;
+    config.odom_alpha3 = config_.odom_alpha3;
+    config.odom_alpha4 = config_.odom_alpha4;
+    config.semantic_alpha = config_.semantic_alpha;
+    config.semantic_epsilon = config_.semantic_epsilon;
+    config.laser_alpha = config_.laser_alpha;
+    config.update_min_d = config_.update_min_d;
+    config.update_min_a = config_.update_min_a;
+  };
+  if (next.odom_alpha1 == previous.odom_alpha1 && next.odom_alpha2 == previous.odom_alpha2 &&
+      next.odom_alpha3 == previous.odom_alpha3 && next.odom_alpha4 == previous.odom_alpha4 &&
+      next.semantic_alpha == previous.semantic_alpha && next.semantic_epsilon == previous.semantic_epsilon &&
+      next.laser_alpha == previous.laser_alpha && next.update_min_d == previous.update_min_d &&
+      next.update_min_a == previous.update_min_a)
+  {
+    return;  // the server's first call at start, or nothing changed
+  }
+  std::string error;
+  if (!next.validate(&error))
+  {
+    NODELET_ERROR("reconfigure refused, filter unchanged: %s", error.c_str());
+    keep();
+    return;
+  }
+  config_ = next;
+  if (!filter_ready_ || !reinit_)
+  {
+    NODELET_INFO("reconfigure: settings taken; they apply when the filter starts on a map");
+    return;
+  }
+  // SemanticLocalizer has no setter for its settings: re-initialise it on the same map and redraw the particles from
+  // N(current mean, current covariance), diagonal floored so that a collapsed cloud still spreads a little.
+  const Pose2D mean = localizer_.meanPose();
+  std::array<double, 9> cov = localizer_.covariance();
+  cov[0] = std::max(cov[0], 1e-4);
+  cov[4] = std::max(cov[4], 1e-4);
+  cov[8] = std::max(cov[8], 1e-4);
+  bool ok = false;
+  try
+  {
+    ok = reinit_(&error);
+  }
+  catch (const std::exception& e)
+  {
+    error = e.what();
+  }
+  if (!ok)
+  {
+    NODELET_ERROR("reconfigure: re-initialising the filter failed (%s); back to the previous settings", error.c_str());
+    config_ = previous;
+    keep();
+    std::string again;
+    if (!reinit_(&again))
+    {
+      filter_ready_ = false;
+      NODELET_ERROR("reconfigure: the previous settings failed too (%s): filter stopped", again.c_str());
+      return;
+    }
+  }
+  localizer_.resetGaussian(mean, cov);
+  force_update_ = true;
+  NODELET_INFO(
+      "reconfigure: filter re-initialised (odom alphas %g %g %g %g, semantic alpha %g eps %g, laser alpha "
+      "%g, update %g m / %g rad), %zu particles redrawn around (%.2f, %.2f, %.2f)",
+      config_.odom_alpha1, config_.odom_alpha2, config_.odom_alpha3, config_.odom_alpha4, config_.semantic_alpha,
+      config_.semantic_epsilon, config_.laser_alpha, config_.update_min_d, config_.update_min_a,
+      localizer_.particleCount(), mean.x, mean.y, mean.theta);
+  computeEstimate();
+  publishEstimate(ros::Time::now());
 }
 
 void SemanticLocalizationNodelet::mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg)

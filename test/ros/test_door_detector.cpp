@@ -2,6 +2,7 @@
 // package's own tools (generate_world --seed 44, simulate_run --kinect --closed-leaf-centred, 30 s): the test plays
 // the bag itself, cloud by cloud, so that it can check the lazy subscription and compare every online result with
 // the offline detector on the same cloud.
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -185,6 +186,59 @@ TEST(DoorDetectorNodelet, DetectsOnlineWhatTheCoreDetectsOfflineInTheOdomFrame)
   doors_sub.shutdown();
   markers_sub.shutdown();
   EXPECT_TRUE(waitFor([&]() { return cloud_pub.getNumSubscribers() == 0; }, 10.0));
+}
+
+/// Sets double parameters of the door detector through dynamic_reconfigure; the echoed value of `echo_name`.
+bool reconfigure(const std::map<std::string, double>& values, const std::string& echo_name, double* echoed)
+{
+  dynamic_reconfigure::Reconfigure srv;
+  for (const auto& [name, value] : values)
+  {
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+  }
+  if (!ros::service::call("/door_detector/set_parameters", srv))
+  {
+    return false;
+  }
+  for (const auto& d : srv.response.config.doubles)
+  {
+    if (d.name == echo_name)
+    {
+      *echoed = d.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+// dynamic_reconfigure of the door widths and thresholds (cfg/DoorDetectorReconfigure.cfg): the server starts with
+// config/door_detector.yaml's values, takes values within range, clamps others silently, and refuses (keeps the
+// previous settings) a min_width that is not below max_width.
+TEST(DoorDetectorNodelet, ReconfigureTakesClampsAndCrossChecksTheWidths)
+{
+  ASSERT_TRUE(ros::service::waitForService("/door_detector/set_parameters", ros::Duration(10.0)));
+  double echoed = 0.0;
+  ASSERT_TRUE(reconfigure({}, "min_width", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.7);  // config/door_detector.yaml
+  ASSERT_TRUE(reconfigure({}, "max_front_fraction", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.15);
+  ASSERT_TRUE(reconfigure({{"min_width", 0.8}}, "min_width", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.8);
+  ASSERT_TRUE(reconfigure({{"max_width", 10.0}}, "max_width", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 3.0);  // clamped to the .cfg maximum
+  ASSERT_TRUE(reconfigure({{"min_confidence", -1.0}}, "min_confidence", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.0);  // clamped to the minimum
+  // min_width 1.0 > max_width 0.9: refused, both stay.
+  ASSERT_TRUE(reconfigure({{"min_width", 1.0}, {"max_width", 0.9}}, "max_width", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 3.0);
+  ASSERT_TRUE(reconfigure({}, "min_width", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.8);
+  // Back to the YAML values.
+  ASSERT_TRUE(reconfigure({{"min_width", 0.7}, {"max_width", 1.2}, {"min_confidence", 0.5}}, "max_width", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 1.2);
 }
 
 int main(int argc, char** argv)

@@ -7,6 +7,7 @@
 // /request_nomotion_update once and expects a new amcl_pose soon after. The per-step update time reported on
 // /diagnostics is printed (and bounded by ~max_mean_update_ms).
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PoseArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
@@ -336,6 +337,98 @@ TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
   EXPECT_GT(std::stod(c.values_["filter steps (total)"]), 10.0);
   EXPECT_LE(std::stod(c.values_["median update time, all steps (ms)"]), max_mean_update_ms);
   EXPECT_EQ(c.summary_, "converged");
+}
+
+/// Sets double parameters of the node's dynamic_reconfigure server `service`; the echoed value of `echo_name`.
+bool reconfigure(const std::string& service, const std::map<std::string, double>& values, const std::string& echo_name,
+                 double* echoed)
+{
+  dynamic_reconfigure::Reconfigure srv;
+  for (const auto& [name, value] : values)
+  {
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+  }
+  if (!ros::service::call(service, srv))
+  {
+    return false;
+  }
+  for (const auto& d : srv.response.config.doubles)
+  {
+    if (d.name == echo_name)
+    {
+      *echoed = d.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+// dynamic_reconfigure of the motion noise, the tempering exponents and the update thresholds
+// (cfg/SemanticLocalization.cfg), run by localization_interface.test on the good node (no bag): it starts with
+// config/localization.yaml's values, takes values within range, clamps others silently, and re-initialises the
+// filter around the current estimate (a new amcl_pose at the initial pose).
+TEST(SemanticLocalization, ReconfigureTakesClampsAndReinitialisesAroundTheEstimate)
+{
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  std::string service;
+  pnh.param<std::string>("reconfigure_service", service, "/good/semantic_localization/set_parameters");
+  double x0 = 9.075, y0 = 5.375;
+  pnh.param("initial_pose_x", x0, x0);
+  pnh.param("initial_pose_y", y0, y0);
+  Collector c;
+  const auto poses = [&c]()
+  {
+    std::lock_guard<std::mutex> lock(c.mutex_);
+    return c.poses_;
+  };
+  ros::Subscriber pose_sub = nh.subscribe("/good/amcl_pose", 10, &Collector::pose, &c);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  ASSERT_TRUE(ros::service::waitForService(service, ros::Duration(20.0)));
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (poses() == 0 && ros::WallTime::now() < end)
+  {
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_GT(poses(), 0u) << "no latched /good/amcl_pose";
+  double echoed = 0.0;
+  ASSERT_TRUE(reconfigure(service, {}, "odom_alpha1", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.1);  // config/localization.yaml
+  ASSERT_TRUE(reconfigure(service, {}, "update_min_a", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.5236);
+  ASSERT_TRUE(reconfigure(service, {}, "semantic_epsilon", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.1);
+
+  const std::size_t before = poses();
+  ASSERT_TRUE(reconfigure(service, {{"odom_alpha3", 0.3}}, "odom_alpha3", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.3);
+  ASSERT_TRUE(reconfigure(service, {{"laser_alpha", 5.0}}, "laser_alpha", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 1.0);  // clamped to the .cfg maximum
+  ASSERT_TRUE(reconfigure(service, {{"semantic_alpha", 0.0}}, "semantic_alpha", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.001);  // clamped to the minimum: (0, 1] excludes 0
+  ASSERT_TRUE(reconfigure(service, {{"semantic_epsilon", -1.0}}, "semantic_epsilon", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.0);
+  ASSERT_TRUE(reconfigure(service, {{"update_min_d", 0.5}}, "update_min_d", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.5);
+  // Each accepted change re-initialised the filter and published the estimate: still at the initial pose.
+  const ros::WallTime end2 = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (poses() < before + 5 && ros::WallTime::now() < end2)
+  {
+    ros::WallDuration(0.05).sleep();
+  }
+  EXPECT_GE(poses(), before + 5);
+  geometry_msgs::PoseWithCovarianceStamped::ConstPtr last;
+  {
+    std::lock_guard<std::mutex> lock(c.mutex_);
+    last = c.last_pose_;
+  }
+  ASSERT_NE(last, nullptr);
+  EXPECT_NEAR(last->pose.pose.position.x, x0, 0.5);
+  EXPECT_NEAR(last->pose.pose.position.y, y0, 0.5);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // world seed 1, run seed 20, camera on; world_map_publisher publishes the world's /map and map -> odom). Checks: the
 // latched layers (size, -1 outside rooms, vacuous rooms 0 / 100 / 100), partial updates inside the grid, labels
 // markers, ~get_place, ~save_map -> ~load_map.
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <gtest/gtest.h>
@@ -202,6 +203,103 @@ TEST(SemanticFusion, FusesTheShippedBagIntoLayersLabelsAndServices)
   EXPECT_NE(l.response.message.find("missing.yaml"), std::string::npos);
   std::remove(s.request.path.c_str());
   rmdir(dir);
+}
+
+/// Sets one double (or, with is_int, int) parameter of the fusion through dynamic_reconfigure (none: only reads);
+/// the echoed value of `name`.
+bool reconfigure(const std::string& name, double value, bool is_int, bool set, double* echoed)
+{
+  dynamic_reconfigure::Reconfigure srv;
+  if (set && is_int)
+  {
+    dynamic_reconfigure::IntParameter p;
+    p.name = name;
+    p.value = static_cast<int>(value);
+    srv.request.config.ints.push_back(p);
+  }
+  else if (set)
+  {
+    dynamic_reconfigure::DoubleParameter p;
+    p.name = name;
+    p.value = value;
+    srv.request.config.doubles.push_back(p);
+  }
+  if (!ros::service::call("/semantic_fusion/set_parameters", srv))
+  {
+    return false;
+  }
+  for (const auto& d : srv.response.config.doubles)
+  {
+    if (d.name == name)
+    {
+      *echoed = d.value;
+      return true;
+    }
+  }
+  for (const auto& i : srv.response.config.ints)
+  {
+    if (i.name == name)
+    {
+      *echoed = i.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+// dynamic_reconfigure of the DS discounting of the place evidence and of the object thresholds
+// (cfg/SemanticFusion.cfg): starts with config/semantic_fusion.yaml's values, clamps silently, and re-fuses the
+// evidence gathered so far under the new settings (nothing lost: the same place samples and instances).
+TEST(SemanticFusion, ReconfigureTakesClampsAndRefusesTheEvidence)
+{
+  ros::NodeHandle nh;
+  ASSERT_TRUE(ros::service::waitForService("/semantic_fusion/set_parameters", ros::Duration(10.0)));
+  double echoed = 0.0;
+  ASSERT_TRUE(reconfigure("place_weight", 0.0, false, false, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.5);  // config/semantic_fusion.yaml
+  ASSERT_TRUE(reconfigure("min_object_mass", 0.0, false, false, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.1);
+  ASSERT_TRUE(reconfigure("min_sightings", 0.0, true, false, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 2.0);
+
+  ros::ServiceClient get_place = nh.serviceClient<semantic_places::GetPlace>("/semantic_fusion/get_place");
+  ASSERT_TRUE(get_place.waitForExistence(ros::Duration(5.0)));
+  semantic_places::GetPlace before;
+  before.request.point.point = g_first_pose.pose.position;
+  ASSERT_TRUE(get_place.call(before));
+  ASSERT_TRUE(before.response.success) << before.response.message;
+
+  // place_weight 0: the classifier's evidence is fully discounted (vacuous); the evidence is kept (re-fused).
+  ASSERT_TRUE(reconfigure("place_weight", 0.0, false, true, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.0);
+  semantic_places::GetPlace after;
+  after.request.point.point = g_first_pose.pose.position;
+  ASSERT_TRUE(get_place.call(after));
+  ASSERT_TRUE(after.response.success) << after.response.message;
+  EXPECT_EQ(after.response.room_id, before.response.room_id);
+  EXPECT_EQ(after.response.place_samples, before.response.place_samples);
+  EXPECT_EQ(after.response.instances, before.response.instances);
+  ASSERT_TRUE(reconfigure("place_weight", 5.0, false, true, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.99);  // clamped to the .cfg maximum (the fusion needs w < 1)
+  ASSERT_TRUE(reconfigure("min_sightings", 0.0, true, true, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 1.0);  // clamped to the minimum
+  ASSERT_TRUE(reconfigure("min_object_mass", -3.0, false, true, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.0);
+
+  // Back to the YAML values: the room's masses are the ones before.
+  ASSERT_TRUE(reconfigure("place_weight", 0.5, false, true, &echoed));
+  ASSERT_TRUE(reconfigure("min_sightings", 2.0, true, true, &echoed));
+  ASSERT_TRUE(reconfigure("min_object_mass", 0.1, false, true, &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.1);
+  semantic_places::GetPlace again;
+  again.request.point.point = g_first_pose.pose.position;
+  ASSERT_TRUE(get_place.call(again));
+  ASSERT_EQ(again.response.belief.size(), before.response.belief.size());
+  for (std::size_t k = 0; k < before.response.belief.size(); ++k)
+  {
+    EXPECT_NEAR(again.response.belief[k], before.response.belief[k], 1e-5);
+  }
+  EXPECT_EQ(again.response.label, before.response.label);
 }
 
 int main(int argc, char** argv)

@@ -219,6 +219,7 @@ bool reconfigure(const std::map<std::string, double>& values, const std::string&
 // previous settings) a min_width that is not below max_width.
 TEST(DoorDetectorNodelet, ReconfigureTakesClampsAndCrossChecksTheWidths)
 {
+  ros::NodeHandle nh;  // (re)starts the node: the previous test's last NodeHandle shut it down
   ASSERT_TRUE(ros::service::waitForService("/door_detector/set_parameters", ros::Duration(10.0)));
   double echoed = 0.0;
   ASSERT_TRUE(reconfigure({}, "min_width", &echoed));

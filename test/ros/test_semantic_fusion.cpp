@@ -264,9 +264,31 @@ TEST(SemanticFusion, ReconfigureTakesClampsAndRefusesTheEvidence)
 
   ros::ServiceClient get_place = nh.serviceClient<semantic_places::GetPlace>("/semantic_fusion/get_place");
   ASSERT_TRUE(get_place.waitForExistence(ros::Duration(5.0)));
+  // The evidence must not change under the test: wait for the end of the bag (its last /clock), then until two
+  // answers 1 s apart agree (the last messages processed).
+  ros::NodeHandle pnh("~");
+  double bag_last = 1059.9;
+  pnh.param("bag_last", bag_last, bag_last);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  ASSERT_TRUE(waitFor([&] { return ros::Time::now().toSec() >= bag_last; }, 20.0))
+      << "the bag did not reach its end t = " << bag_last << " (now " << ros::Time::now().toSec() << ")";
   semantic_places::GetPlace before;
   before.request.point.point = g_first_pose.pose.position;
   ASSERT_TRUE(get_place.call(before));
+  for (int i = 0; i < 10; ++i)
+  {
+    ros::WallDuration(1.0).sleep();
+    semantic_places::GetPlace now = before;
+    ASSERT_TRUE(get_place.call(now));
+    const bool same = now.response.place_samples == before.response.place_samples &&
+                      now.response.instances == before.response.instances;
+    before = now;
+    if (same)
+    {
+      break;
+    }
+  }
   ASSERT_TRUE(before.response.success) << before.response.message;
 
   // place_weight 0: the classifier's evidence is fully discounted (vacuous); the evidence is kept (re-fused).

@@ -30,6 +30,8 @@ std::size_t g_updates = 0;
 bool g_update_inside = true;
 visualization_msgs::MarkerArray::ConstPtr g_labels;
 bool g_have_pose = false;
+// Set once a test case has seen the bag's last /clock: a later case (a new node, no clock any more) need not wait.
+bool g_bag_ended = false;
 geometry_msgs::PoseStamped g_first_pose;
 
 void onPose(const geometry_msgs::PoseStamped::ConstPtr& p)
@@ -84,7 +86,7 @@ TEST(SemanticFusion, FusesTheShippedBagIntoLayersLabelsAndServices)
   ros::NodeHandle pnh("~");
   std::string cls;
   pnh.param<std::string>("layer_class", cls, "office");
-  double bag_end = 1055.0;
+  double bag_end = 1059.9;
   pnh.param("bag_end", bag_end, bag_end);
 
   nav_msgs::OccupancyGrid::ConstPtr map =
@@ -128,6 +130,10 @@ TEST(SemanticFusion, FusesTheShippedBagIntoLayersLabelsAndServices)
   // 2. The bag plays to its end.
   ASSERT_TRUE(waitFor([&] { return ros::Time::now().toSec() >= bag_end; }, 50.0))
       << "the bag did not reach t = " << bag_end << " (now " << ros::Time::now().toSec() << ")";
+  // The last messages of the bag may still be in the fusion's queue: let them land, so that the room state compared
+  // across save_map -> load_map below no longer changes.
+  ros::WallDuration(1.0).sleep();
+  g_bag_ended = true;
   ASSERT_TRUE(g_have_pose);
   // 3. Partial updates, inside the grid.
   {
@@ -271,7 +277,7 @@ TEST(SemanticFusion, ReconfigureTakesClampsAndRefusesTheEvidence)
   pnh.param("bag_last", bag_last, bag_last);
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  ASSERT_TRUE(waitFor([&] { return ros::Time::now().toSec() >= bag_last; }, 20.0))
+  ASSERT_TRUE(g_bag_ended || waitFor([&] { return ros::Time::now().toSec() >= bag_last; }, 20.0))
       << "the bag did not reach its end t = " << bag_last << " (now " << ros::Time::now().toSec() << ")";
   semantic_places::GetPlace before;
   before.request.point.point = g_first_pose.pose.position;

@@ -556,6 +556,15 @@ endif()
 # -- end of fusion engine and nodelet
 # [fusion end]
 
+# [system begin]
+# [system end]
+
+# [reltime begin]
+# [reltime end]
+
+# [soak begin]
+# [soak end]
+
 # ---------------------------------------------------------------------------------------------------------------------
 install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -1,11 +1,7 @@
 // Corrupt, truncated, wrong-version and absurdly large input files (issue 10, "Files"): every tool exits with code 2,
 // names the file and writes no output. The core loaders' limits behind this are tested in test_input_limits.cpp.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -13,36 +9,18 @@
 #include <string>
 
 #include "semantic_places/core/labelled_map.h"
+#include "tool_test_support.h"
 
 namespace
 {
 namespace fs = std::filesystem;
 using semantic_places::LabelledMap;
 
-struct Result
-{
-  int code = -1;
-  std::string output;  ///< stdout and stderr
-};
+using Result = semantic_places::test::ToolResult;
 
 Result run(const std::string& tool, const std::string& args)
 {
-  const std::string cmd = std::string(TOOLS_DIR) + "/" + tool + " " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p)
-  {
-    return r;
-  }
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0)
-  {
-    r.output.append(buf.data(), n);
-  }
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return semantic_places::test::runTool(tool, args);
 }
 
 std::string readText(const std::string& path)

@@ -560,6 +560,28 @@ endif()
 # [system end]
 
 # [reltime begin]
+# Time going backwards (bag loops, clock resets), messages far in the future, missing tf (issue 10, item 1): the
+# ROS-free detector every nodelet uses (core/time_jump_detector.h), in its own shared library.
+add_library(${PROJECT_NAME}_time_jumps SHARED src/core/time_jump_detector.cpp)
+target_include_directories(${PROJECT_NAME}_time_jumps PUBLIC include)
+set_target_properties(${PROJECT_NAME}_time_jumps PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_time_jumps)
+target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_time_jumps)
+install(TARGETS ${PROJECT_NAME}_time_jumps
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_time_jump_detector test/unit/test_time_jump_detector.cpp)
+  target_link_libraries(test_time_jump_detector ${PROJECT_NAME}_time_jumps GTest::gtest_main)
+  # The bag looped twice with /use_sim_time through the classifier and the localizer (resets, unchanged labels).
+  add_rostest_gtest(test_time_jumps test/rostest/time_jumps.test test/ros/test_time_jumps.cpp)
+  target_include_directories(test_time_jumps SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_time_jumps ${catkin_LIBRARIES})
+  add_dependencies(test_time_jumps ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets
+    ${PROJECT_NAME}_localization_nodelets)
+endif()
 # [reltime end]
 
 # [soak begin]

@@ -16,7 +16,9 @@
 #include <semantic_places/core/hmm_filter.h>
 #include <semantic_places/core/panoramic_counts.h>
 #include <semantic_places/core/place_classifier.h>
+#include <semantic_places/core/time_jump_detector.h>
 #include <semantic_places/ros/scan_conversion.h>
+#include <semantic_places/ros/time_jumps.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/ColorRGBA.h>
 #include <std_srvs/Empty.h>
@@ -91,6 +93,9 @@ private:
   /// Classifies with the current panoramic counts; false (with the reason) before a full observation.
   bool classifyWithVision(const LaserScan& scan, PlaceEstimate* estimate, std::string* error);
   bool resetCb(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
+  /// Time checks of an input (time_jump_detector.h): false for a stamp too far in the future (skip it); after a
+  /// jump back the HMM belief, the odometry, the path and the panorama are reset first (a new run).
+  bool acceptStamp(const std_msgs::Header& header, const char* input);
   /// dynamic_reconfigure (cfg/PlaceClassifier.cfg): HMM soft/hard and the motion rule; negative = the model's.
   void reconfigureCb(semantic_places::PlaceClassifierConfig& config, uint32_t level);
   /// Filters the estimate (or copies it when there is no HMM) and publishes the message for header.
@@ -141,6 +146,11 @@ private:
   std::size_t skipped_ = 0;
   std::size_t refused_ = 0;
   std::size_t fov_mismatch_ = 0;
+  TimeJumpDetector time_jumps_;  ///< on the scan (or features) stamps; objects only get the future test
+  std::size_t no_odom_tf_ = 0;   ///< updates without odom_frame -> base_frame (one MOVE, no path point)
+  double tf_timeout_ = 0.1;      ///< s; wait for a late odom tf at the input's stamp
+  double tf_max_age_ = 0.5;      ///< s; a newest odom tf older than this (tf stopped) counts as none
+  bool first_of_run_ = true;     ///< the next poseAt() is the first after start or a jump back
 
   // Diagnostics on /diagnostics: rate and stamp delay of `place`, and the processing time per input.
   double min_rate_ = 1.0;
@@ -190,6 +200,23 @@ void PlaceClassifierNodelet::onInit()
   if (!std::isfinite(max_delay) || max_delay <= 0.0)
   {
     NODELET_FATAL("~max_delay must be a finite time > 0 s, got %g; not subscribing", max_delay);
+    return;
+  }
+  TimeJumpConfig time_config;
+  std::string time_error;
+  if (!readTimeJumpConfig(pnh, &time_config, &time_error))
+  {
+    NODELET_FATAL("%s; not subscribing", time_error.c_str());
+    return;
+  }
+  time_jumps_ = TimeJumpDetector(time_config);
+  pnh.param("tf_timeout", tf_timeout_, tf_timeout_);
+  pnh.param("tf_max_age", tf_max_age_, tf_max_age_);
+  if (!std::isfinite(tf_timeout_) || tf_timeout_ < 0.0 || tf_timeout_ > 1.0 || !std::isfinite(tf_max_age_) ||
+      tf_max_age_ <= 0.0)
+  {
+    NODELET_FATAL("~tf_timeout (%g s) must be in [0, 1] s and ~tf_max_age (%g s) finite and > 0; not subscribing",
+                  tf_timeout_, tf_max_age_);
     return;
   }
 
@@ -299,6 +326,10 @@ void PlaceClassifierNodelet::onInit()
 void PlaceClassifierNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
 {
   const ros::WallTime start = ros::WallTime::now();
+  if (!acceptStamp(msg->header, "scan"))
+  {
+    return;
+  }
   LaserScan scan;
   fromRosScan(*msg, &scan);
   PlaceEstimate estimate;
@@ -325,6 +356,12 @@ void PlaceClassifierNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
 
 void PlaceClassifierNodelet::objectsCb(const semantic_places::ObjectDetections::ConstPtr& msg)
 {
+  if (time_jumps_.isFuture(msg->header.stamp.toSec(), clockSeconds()))
+  {
+    NODELET_WARN_THROTTLE(5.0, "objects stamped %.3f s, more than ~max_future (%g s) ahead of ROS time: skipped",
+                          msg->header.stamp.toSec(), time_jumps_.config().max_future);
+    return;
+  }
   std::vector<CountedDetection> detections;
   for (const auto& d : msg->detections)
   {
@@ -353,6 +390,10 @@ bool PlaceClassifierNodelet::classifyWithVision(const LaserScan& scan, PlaceEsti
 void PlaceClassifierNodelet::featuresCb(const semantic_places::LaserFeatures::ConstPtr& msg)
 {
   const ros::WallTime start = ros::WallTime::now();
+  if (!acceptStamp(msg->header, "features"))
+  {
+    return;
+  }
   if (msg->feature_set_id != feature_set_id_ || msg->values.size() != classifier_.extractor().size())
   {
     ++refused_;
@@ -397,6 +438,10 @@ void PlaceClassifierNodelet::processingDiagnostic(diagnostic_updater::Diagnostic
   stat.add("refused feature messages (total)", refused_);
   stat.add("scans with another field of view (total)", fov_mismatch_);
   stat.add("HMM filter", use_hmm_);
+  stat.add("time jumps back (total)", time_jumps_.jumps());
+  stat.add("future stamps skipped (total)", time_jumps_.future());
+  stat.add("late stamps (total)", time_jumps_.late());
+  stat.add("updates without odom tf (total)", no_odom_tf_);
   window_sum_ms_ = 0.0;
   window_max_ms_ = 0.0;
   window_count_ = 0;
@@ -431,6 +476,46 @@ bool PlaceClassifierNodelet::resetCb(std_srvs::Empty::Request& /*request*/, std_
   return true;
 }
 
+bool PlaceClassifierNodelet::acceptStamp(const std_msgs::Header& header, const char* input)
+{
+  const double now = clockSeconds();
+  const StampVerdict verdict = time_jumps_.check(header.stamp.toSec(), now);
+  if (verdict == StampVerdict::FUTURE)
+  {
+    NODELET_WARN_THROTTLE(5.0,
+                          "%s stamped %.3f s is more than ~max_future (%g s) ahead of ROS time %.3f s: skipped (%zu "
+                          "so far)",
+                          input, header.stamp.toSec(), time_jumps_.config().max_future, now, time_jumps_.future());
+    return false;
+  }
+  if (verdict == StampVerdict::JUMP_BACK)
+  {
+    {
+      std::lock_guard<std::mutex> lock(filter_mutex_);
+      filter_.reset();
+      have_last_pose_ = false;
+    }
+    first_of_run_ = true;
+    path_points_.clear();
+    path_colours_.clear();
+    {
+      std::lock_guard<std::mutex> lock(panorama_mutex_);
+      panorama_.reset();
+    }
+    const bool cleared =
+        clearStaleTf(tf_buffer_.get(), odom_frame_, base_frame_, header.stamp, time_jumps_.config().jump_tolerance);
+    NODELET_WARN(
+        "%s: time jumped back on '%s': stamp %.3f s after %.3f s (ROS time %.3f s): HMM belief reset to its prior, "
+        "odometry and path cleared%s (%zu time jumps so far)",
+        getName().c_str(), input, header.stamp.toSec(), time_jumps_.jumpedFrom(), now,
+        cleared ? ", tf buffer cleared" : "", time_jumps_.jumps());
+    // diagnostic_updater waits for ROS time to pass its next report time, which is in the old run now: report
+    // at once, which also schedules the next report in the new run.
+    updater_->force_update();
+  }
+  return true;
+}
+
 bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y, double* yaw)
 {
   if (!tf_buffer_)
@@ -438,6 +523,8 @@ bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y
     return false;
   }
   geometry_msgs::TransformStamped t;
+  const bool first_of_run = first_of_run_;
+  first_of_run_ = false;
   try
   {
     t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, stamp);
@@ -446,13 +533,41 @@ bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y
   {
     try
     {
-      t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, ros::Time(0));  // the latest one
+      // The first update after start or a jump back waits for its tf (the buffer is empty or was just cleared), so
+      // that every run starts alike; later ones never wait for a tf that is missing altogether.
+      if (first_of_run && tf_timeout_ > 0.0 &&
+          tf_buffer_->canTransform(odom_frame_, base_frame_, stamp, ros::Duration(tf_timeout_)))
+      {
+        t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, stamp);
+      }
+      else
+      {
+        t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, ros::Time(0));  // the latest one
+      }
     }
     catch (const tf2::TransformException& e)
     {
+      ++no_odom_tf_;
       NODELET_WARN_THROTTLE(10.0, "no transform %s -> %s (%s): MOVE for the HMM, no path point", odom_frame_.c_str(),
                             base_frame_.c_str(), e.what());
       return false;
+    }
+    const double age = (stamp - t.header.stamp).toSec();
+    if (age > tf_max_age_)
+    {
+      // tf stopped: the latest pose would make the HMM believe the robot stands still.
+      ++no_odom_tf_;
+      NODELET_WARN_THROTTLE(10.0,
+                            "newest transform %s -> %s is %.2f s older than the input (~tf_max_age %g s): MOVE "
+                            "for the HMM, no path point (%zu such updates)",
+                            odom_frame_.c_str(), base_frame_.c_str(), age, tf_max_age_, no_odom_tf_);
+      return false;
+    }
+    // tf a little late: wait for the transform at the stamp (else the result depends on message timing).
+    if (age > 0.0 && tf_timeout_ > 0.0 &&
+        tf_buffer_->canTransform(odom_frame_, base_frame_, stamp, ros::Duration(tf_timeout_)))
+    {
+      t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, stamp);
     }
   }
   const geometry_msgs::Quaternion& q = t.transform.rotation;

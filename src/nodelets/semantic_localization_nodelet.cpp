@@ -21,7 +21,9 @@
 #include <semantic_places/core/place_model.h>
 #include <semantic_places/core/pose_clusters.h>
 #include <semantic_places/core/semantic_localizer.h>
+#include <semantic_places/core/time_jump_detector.h>
 #include <semantic_places/ros/scan_conversion.h>
+#include <semantic_places/ros/time_jumps.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_srvs/Empty.h>
 #include <tf2/exceptions.h>
@@ -117,6 +119,9 @@ private:
 
   void mapCb(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
+  /// Every scan before the tf MessageFilter: skips one stamped too far in the future; after time jumped back,
+  /// re-initialises the filter (~time_jump_reset) and forgets the odometry and tf of the old run first.
+  void scanInCb(const sensor_msgs::LaserScan::ConstPtr& msg);
   void placeCb(const semantic_places::PlaceClassification::ConstPtr& msg);
   void initialPoseCb(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg);
   bool globalLocalizationCb(std_srvs::Empty::Request& request, std_srvs::Empty::Response& response);
@@ -165,6 +170,8 @@ private:
   std::size_t clusters_ = 0;
   double best_cluster_weight_ = 0.0;
   double place_max_age_ = 0.5;
+  TimeJumpDetector time_jumps_;                   ///< on the scan stamps; place messages get the future test
+  std::string time_jump_reset_ = "initial_pose";  ///< initial_pose, last_estimate or global
 
   // Odometry and map -> odom.
   bool have_odom_ = false;
@@ -300,8 +307,8 @@ void SemanticLocalizationNodelet::onInit()
       nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { updater_->update(); });
 
   scan_sub_ = std::make_unique<message_filters::Subscriber<sensor_msgs::LaserScan>>(nh, "scan", 20);
-  scan_filter_ =
-      std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(*scan_sub_, *tf_buffer_, odom_frame_, 20, nh);
+  scan_filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(*tf_buffer_, odom_frame_, 20, nh);
+  scan_sub_->registerCallback(&SemanticLocalizationNodelet::scanInCb, this);  // time checks, then scan_filter_
   scan_filter_->registerCallback(&SemanticLocalizationNodelet::scanCb, this);
   scan_filter_->registerFailureCallback(
       [this](const sensor_msgs::LaserScan::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason)
@@ -428,6 +435,17 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
   }
   config_.seed = static_cast<uint64_t>(seed);
   std::string error;
+  TimeJumpConfig time_config;
+  if (!readTimeJumpConfig(pnh, &time_config, &error))
+  {
+    return fatal(error.find("max_future") != std::string::npos ? "max_future" : "time_jump_tolerance", error);
+  }
+  time_jumps_ = TimeJumpDetector(time_config);
+  pnh.param("time_jump_reset", time_jump_reset_, time_jump_reset_);
+  if (time_jump_reset_ != "initial_pose" && time_jump_reset_ != "last_estimate" && time_jump_reset_ != "global")
+  {
+    return fatal("time_jump_reset", "'" + time_jump_reset_ + "' is not one of initial_pose, last_estimate, global");
+  }
   if (!config_.validate(&error))
   {
     return fatal("(filter settings)", error);
@@ -731,6 +749,12 @@ bool SemanticLocalizationNodelet::laserPose(const std::string& frame, Pose2D* po
 void SemanticLocalizationNodelet::placeCb(const semantic_places::PlaceClassification::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (time_jumps_.isFuture(msg->header.stamp.toSec(), clockSeconds()))
+  {
+    NODELET_WARN_THROTTLE(10.0, "place stamped %.3f s, more than ~max_future (%g s) ahead of ROS time: skipped",
+                          msg->header.stamp.toSec(), time_jumps_.config().max_future);
+    return;
+  }
   const std::size_t n = msg->class_names.size();
   if (msg->class_names != place_names_)
   {
@@ -798,6 +822,71 @@ const PlaceObservation* SemanticLocalizationNodelet::placeFor(const ros::Time& s
     return nullptr;
   }
   return &place_obs_;
+}
+
+void SemanticLocalizationNodelet::scanInCb(const sensor_msgs::LaserScan::ConstPtr& msg)
+{
+  bool jumped = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = clockSeconds();
+    const StampVerdict verdict = time_jumps_.check(msg->header.stamp.toSec(), now);
+    if (verdict == StampVerdict::FUTURE)
+    {
+      NODELET_WARN_THROTTLE(10.0,
+                            "scan stamped %.3f s is more than ~max_future (%g s) ahead of ROS time %.3f s: skipped "
+                            "(%zu so far)",
+                            msg->header.stamp.toSec(), time_jumps_.config().max_future, now, time_jumps_.future());
+      return;
+    }
+    if (verdict == StampVerdict::JUMP_BACK)
+    {
+      std::string what = "no map yet";
+      if (filter_ready_)
+      {
+        try
+        {
+          if (time_jump_reset_ == "global")
+          {
+            localizer_.resetUniformFreeSpace();
+            what = "particles uniform over the free space";
+          }
+          else
+          {
+            const Pose2D mean = time_jump_reset_ == "last_estimate" ? estimate_ : initial_pose_;
+            localizer_.resetGaussian(mean, initial_cov_);
+            what = "particles drawn around the " + time_jump_reset_ + " (" + std::to_string(mean.x) + ", " +
+                   std::to_string(mean.y) + ", " + std::to_string(mean.theta) + ")";
+          }
+          computeEstimate();
+        }
+        catch (const std::exception& e)
+        {
+          what = std::string("re-initialisation failed: ") + e.what();
+        }
+      }
+      have_odom_ = false;
+      have_map_to_odom_ = false;
+      force_update_ = true;
+      place_.reset();
+      scan_filter_->clear();  // scans of the old run waiting for their tf
+      const bool cleared = clearStaleTf(tf_buffer_.get(), odom_frame_, base_frame_, msg->header.stamp,
+                                        time_jumps_.config().jump_tolerance);
+      NODELET_WARN(
+          "%s: time jumped back on 'scan': stamp %.3f s after %.3f s (ROS time %.3f s): filter reset, %s; odometry "
+          "forgotten%s (%zu time jumps so far)",
+          getName().c_str(), msg->header.stamp.toSec(), time_jumps_.jumpedFrom(), now, what.c_str(),
+          cleared ? ", tf buffer cleared" : "", time_jumps_.jumps());
+      jumped = true;
+    }
+  }
+  if (jumped)
+  {
+    // diagnostic_updater waits for ROS time to pass its next report time, in the old run now: report at once
+    // (the task takes mutex_ itself), which also schedules the next report in the new run.
+    updater_->force_update();
+  }
+  scan_filter_->add(msg);  // outside the lock: the filter may call scanCb at once
 }
 
 void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
@@ -1083,6 +1172,10 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   stat.add("place messages refused (total)", places_refused_);
   stat.add("initial poses refused (total)", initial_poses_refused_);
   stat.add("filter failures (total)", filter_errors_);
+  stat.add("time jumps back (total)", time_jumps_.jumps());
+  stat.add("future stamps skipped (total)", time_jumps_.future());
+  stat.add("late stamps (total)", time_jumps_.late());
+  stat.add("time jump reset", time_jump_reset_);
   window_steps_ = 0;
   window_sum_ms_ = 0.0;
   window_max_ms_ = 0.0;

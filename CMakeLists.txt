@@ -567,6 +567,7 @@ target_include_directories(${PROJECT_NAME}_time_jumps PUBLIC include)
 set_target_properties(${PROJECT_NAME}_time_jumps PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
 target_link_libraries(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_time_jumps)
 target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_time_jumps)
+target_link_libraries(${PROJECT_NAME}_fusion_nodelets ${PROJECT_NAME}_time_jumps)
 install(TARGETS ${PROJECT_NAME}_time_jumps
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -580,6 +581,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_time_jumps SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_time_jumps ${catkin_LIBRARIES})
   add_dependencies(test_time_jumps ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets
+    ${PROJECT_NAME}_localization_nodelets)
+  # Wall time: stamps 1 h in the future, a 2 s tf gap, the same stamps played twice (the tester plays the bag).
+  add_rostest_gtest(test_time_faults test/rostest/time_faults.test test/ros/test_time_faults.cpp)
+  target_include_directories(test_time_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_time_faults ${catkin_LIBRARIES})
+  add_dependencies(test_time_faults ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets
     ${PROJECT_NAME}_localization_nodelets)
 endif()
 # [reltime end]

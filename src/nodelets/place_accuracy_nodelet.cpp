@@ -11,6 +11,8 @@
 #include <semantic_places/core/atomic_file.h>
 #include <semantic_places/core/class_map.h>
 #include <semantic_places/core/evaluation.h>
+#include <semantic_places/core/time_jump_detector.h>
+#include <semantic_places/ros/time_jumps.h>
 
 #include <cmath>
 #include <cstdint>
@@ -67,6 +69,9 @@ private:
   std::vector<std::string> classes_;               ///< the classifier's, from the first place message
   ConfusionMatrix raw_, filtered_;
   std::size_t unmatched_dropped_ = 0;
+  TimeJumpDetector time_jumps_;  ///< on the place stamps; a jump back (bag loop) starts a new run's statistics
+  std::size_t runs_ = 1;         ///< runs scored so far, this one included
+  bool jumped_ = false;          ///< a jump since the last diagnostics report (which must then be forced)
 };
 
 namespace
@@ -109,6 +114,13 @@ void PlaceAccuracyNodelet::onInit()
     NODELET_FATAL("parameter ~final_after_idle must be a finite number of seconds > 0, not %g", final_after_idle_);
     return;
   }
+  TimeJumpConfig time_config;
+  if (!readTimeJumpConfig(pnh, &time_config, &error))
+  {
+    NODELET_FATAL("%s; not subscribing", error.c_str());
+    return;
+  }
+  time_jumps_ = TimeJumpDetector(time_config);
   last_message_ = ros::WallTime::now();
   place_sub_ = nh.subscribe("place", 200, &PlaceAccuracyNodelet::placeCb, this);
   truth_sub_ = nh.subscribe("ground_truth", 200, &PlaceAccuracyNodelet::truthCb, this);
@@ -166,6 +178,35 @@ void PlaceAccuracyNodelet::placeCb(const semantic_places::PlaceClassification::C
 {
   std::lock_guard<std::mutex> lock(mutex_);
   last_message_ = ros::WallTime::now();
+  const double now = clockSeconds();
+  const StampVerdict verdict = time_jumps_.check(msg->header.stamp.toSec(), now);
+  if (verdict == StampVerdict::FUTURE)
+  {
+    NODELET_WARN_THROTTLE(10.0, "place stamped %.3f s, more than ~max_future (%g s) ahead of ROS time: not scored",
+                          msg->header.stamp.toSec(), time_jumps_.config().max_future);
+    return;
+  }
+  if (verdict == StampVerdict::JUMP_BACK)
+  {
+    // A new run (bag loop): report the finished one, then score the new one from zero. Ground truths of the new
+    // run that came before this message are kept; those of the old run (newer stamps) go.
+    if (raw_.total() > reported_total_)
+    {
+      writeFinal();
+    }
+    NODELET_WARN(
+        "%s: time jumped back on 'place': stamp %.3f s after %.3f s (ROS time %.3f s): run %zu ended (%zu "
+        "scans scored), starting the statistics of run %zu",
+        getName().c_str(), msg->header.stamp.toSec(), time_jumps_.jumpedFrom(), now, runs_, raw_.total(), runs_ + 1);
+    ++runs_;
+    jumped_ = true;
+    raw_ = ConfusionMatrix(classes_);
+    filtered_ = ConfusionMatrix(classes_);
+    reported_total_ = 0;
+    pending_places_.clear();
+    const int64_t newest_kept = key(msg->header.stamp + ros::Duration(time_jumps_.config().jump_tolerance));
+    pending_truths_.erase(pending_truths_.upper_bound(newest_kept), pending_truths_.end());
+  }
   if (classes_.empty())
   {
     classes_ = msg->class_names;
@@ -185,6 +226,12 @@ void PlaceAccuracyNodelet::truthCb(const semantic_places::PlaceClassification::C
 {
   std::lock_guard<std::mutex> lock(mutex_);
   last_message_ = ros::WallTime::now();
+  if (time_jumps_.isFuture(msg->header.stamp.toSec(), clockSeconds()))
+  {
+    NODELET_WARN_THROTTLE(10.0, "ground truth stamped %.3f s, more than ~max_future ahead of ROS time: ignored",
+                          msg->header.stamp.toSec());
+    return;
+  }
   pending_truths_[key(msg->header.stamp)] = class_map_.apply(labelName(*msg, msg->raw_label));
   match();
 }
@@ -247,15 +294,25 @@ std::string PlaceAccuracyNodelet::summary() const
 
 void PlaceAccuracyNodelet::logProgress(const ros::WallTimerEvent& /*event*/)
 {
+  bool jumped = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    jumped = jumped_;
+    jumped_ = false;
     if (raw_.total() > 0)
     {
       NODELET_INFO("%zu scans scored: raw %.2f %%, filtered %.2f %%", raw_.total(), 100.0 * raw_.accuracy(),
                    100.0 * filtered_.accuracy());
     }
   }
-  diagnostics_->update();  // calls diagnose(), which takes the lock itself
+  if (jumped)
+  {
+    diagnostics_->force_update();  // update() would wait until ROS time passes the old run's next report time
+  }
+  else
+  {
+    diagnostics_->update();  // calls diagnose(), which takes the lock itself
+  }
 }
 
 void PlaceAccuracyNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
@@ -274,6 +331,9 @@ void PlaceAccuracyNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper&
   stat.add("raw accuracy", raw_.accuracy());
   stat.add("filtered accuracy", filtered_.accuracy());
   stat.add("unmatched dropped", unmatched_dropped_);
+  stat.add("run", runs_);
+  stat.add("time jumps back (total)", time_jumps_.jumps());
+  stat.add("future stamps skipped (total)", time_jumps_.future());
 }
 
 }  // namespace semantic_places

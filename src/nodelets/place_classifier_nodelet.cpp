@@ -148,7 +148,7 @@ private:
   std::size_t fov_mismatch_ = 0;
   TimeJumpDetector time_jumps_;  ///< on the scan (or features) stamps; objects only get the future test
   std::size_t no_odom_tf_ = 0;   ///< updates without odom_frame -> base_frame (one MOVE, no path point)
-  double tf_timeout_ = 0.1;      ///< s; wait for a late odom tf at the input's stamp
+  double tf_timeout_ = 0.1;      ///< s; the first update of a run waits this long for its odom tf
   double tf_max_age_ = 0.5;      ///< s; a newest odom tf older than this (tf stopped) counts as none
   bool first_of_run_ = true;     ///< the next poseAt() is the first after start or a jump back
 
@@ -562,12 +562,6 @@ bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y
                             "for the HMM, no path point (%zu such updates)",
                             odom_frame_.c_str(), base_frame_.c_str(), age, tf_max_age_, no_odom_tf_);
       return false;
-    }
-    // tf a little late: wait for the transform at the stamp (else the result depends on message timing).
-    if (age > 0.0 && tf_timeout_ > 0.0 &&
-        tf_buffer_->canTransform(odom_frame_, base_frame_, stamp, ros::Duration(tf_timeout_)))
-    {
-      t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, stamp);
     }
   }
   const geometry_msgs::Quaternion& q = t.transform.rotation;

@@ -21,6 +21,8 @@
 #include <semantic_places/SemanticFusionConfig.h>
 #include <semantic_places/core/room_segmentation.h>
 #include <semantic_places/core/semantic_map.h>
+#include <semantic_places/core/time_jump_detector.h>
+#include <semantic_places/ros/time_jumps.h>
 #include <std_msgs/ColorRGBA.h>
 #include <tf2/LinearMath/Matrix3x3.h>
 #include <tf2/LinearMath/Quaternion.h>
@@ -31,6 +33,7 @@
 #include <unistd.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <array>
 #include <boost/thread/recursive_mutex.hpp>
 #include <chrono>
 #include <cmath>
@@ -113,6 +116,10 @@ private:
   void publishSegmentation();
   void publishLabels();
   bool lookup(const std::string& frame, const ros::Time& stamp, geometry_msgs::TransformStamped* t);
+  /// Time checks of input 0 objects, 1 doors, 2 place (one detector each: their stamps are only ordered per topic):
+  /// false for a stamp too far in the future (skip it). A jump back keeps the map and its evidence (a bag loop
+  /// replays the same objects, which associate with the instances already there) and clears tf of the old run.
+  bool acceptStamp(std::size_t input, const std_msgs::Header& header);
 
   std::mutex mutex_;
   std::unique_ptr<SemanticMap> map_;
@@ -154,6 +161,9 @@ private:
   double update_ms_sum_ = 0.0;
   std::size_t update_count_ = 0;
   std::size_t bad_input_ = 0;
+  std::array<TimeJumpDetector, 3> time_jumps_;  ///< objects, doors, place
+  std::size_t jumps_reported_ = 0;              ///< a loop makes every topic jump: counted and logged once
+  bool jump_pending_report_ = false;            ///< force the next diagnostics report (see timerCallback)
   double segmentation_ms_ = 0.0;
 };
 
@@ -281,6 +291,14 @@ void SemanticFusionNodelet::onInit()
   {
     return;
   }
+  TimeJumpConfig time_config;
+  std::string time_error;
+  if (!readTimeJumpConfig(pnh, &time_config, &time_error))
+  {
+    NODELET_FATAL("%s; not starting", time_error.c_str());
+    return;
+  }
+  time_jumps_.fill(TimeJumpDetector(time_config));
   const auto& classes = map_->classes();
   layer_pubs_.resize(classes.size());
   update_pubs_.resize(classes.size());
@@ -518,8 +536,39 @@ bool SemanticFusionNodelet::lookup(const std::string& frame, const ros::Time& st
   }
 }
 
+bool SemanticFusionNodelet::acceptStamp(std::size_t input, const std_msgs::Header& header)
+{
+  static const char* const names[3] = {"objects", "doors", "place"};
+  TimeJumpDetector& d = time_jumps_[input];
+  const double now = clockSeconds();
+  const StampVerdict verdict = d.check(header.stamp.toSec(), now);
+  if (verdict == StampVerdict::FUTURE)
+  {
+    NODELET_WARN_THROTTLE(10.0, "%s stamped %.3f s, more than ~max_future (%g s) ahead of ROS time %.3f s: skipped",
+                          names[input], header.stamp.toSec(), d.config().max_future, now);
+    return false;
+  }
+  if (verdict == StampVerdict::JUMP_BACK && d.jumps() > jumps_reported_)
+  {
+    jumps_reported_ = d.jumps();
+    jump_pending_report_ = true;
+    const bool cleared =
+        clearStaleTf(tf_buffer_.get(), map_frame_, base_frame_, header.stamp, d.config().jump_tolerance);
+    NODELET_WARN(
+        "%s: time jumped back on '%s': stamp %.3f s after %.3f s (ROS time %.3f s): semantic map and its evidence "
+        "kept%s (%zu time jumps so far)",
+        getName().c_str(), names[input], header.stamp.toSec(), d.jumpedFrom(), now,
+        cleared ? ", tf buffer cleared" : "", jumps_reported_);
+  }
+  return true;
+}
+
 void SemanticFusionNodelet::objectsCallback(const ObjectDetections::ConstPtr& msg)
 {
+  if (!acceptStamp(0, msg->header))
+  {
+    return;
+  }
   if (msg->detections.empty())
   {
     return;
@@ -588,6 +637,10 @@ void SemanticFusionNodelet::objectsCallback(const ObjectDetections::ConstPtr& ms
 
 void SemanticFusionNodelet::doorsCallback(const DoorDetections::ConstPtr& msg)
 {
+  if (!acceptStamp(1, msg->header))
+  {
+    return;
+  }
   if (msg->doors.empty())
   {
     return;
@@ -625,6 +678,10 @@ void SemanticFusionNodelet::doorsCallback(const DoorDetections::ConstPtr& msg)
 
 void SemanticFusionNodelet::placeCallback(const PlaceClassification::ConstPtr& msg)
 {
+  if (!acceptStamp(2, msg->header))
+  {
+    return;
+  }
   const auto& p = use_filtered_place_ ? msg->filtered_probabilities : msg->probabilities;
   if (p.size() != msg->class_names.size() || p.empty())
   {
@@ -802,7 +859,15 @@ void SemanticFusionNodelet::publishLabels()
 void SemanticFusionNodelet::timerCallback(const ros::WallTimerEvent& /*event*/)
 {
   std::lock_guard<std::mutex> lock(mutex_);
-  updater_->update();
+  if (jump_pending_report_)
+  {
+    jump_pending_report_ = false;
+    updater_->force_update();  // update() would wait until ROS time passes the old run's next report time
+  }
+  else
+  {
+    updater_->update();
+  }
   if (resegment_pending_ && grid_msg_ != nullptr &&
       (ros::WallTime::now() - last_segmentation_).toSec() >= resegment_period_)
   {
@@ -937,6 +1002,9 @@ void SemanticFusionNodelet::diagnostics(diagnostic_updater::DiagnosticStatusWrap
   stat.add("detections of unknown type", c.unknown_type);
   stat.add("place samples", c.place_samples);
   stat.add("bad input / missing tf", bad_input_);
+  stat.add("time jumps back (total)", jumps_reported_);
+  stat.add("future stamps skipped (total)",
+           time_jumps_[0].future() + time_jumps_[1].future() + time_jumps_[2].future());
   stat.add("segmentation time (ms)", segmentation_ms_);
   stat.add("objects update mean (ms)", update_count_ > 0 ? update_ms_sum_ / update_count_ : 0.0);
   stat.add("objects update max (ms)", update_ms_max_);

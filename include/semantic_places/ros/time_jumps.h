@@ -14,6 +14,7 @@
 #include <tf2_ros/buffer.h>
 
 #include <string>
+#include <vector>
 
 namespace semantic_places
 {
@@ -35,11 +36,12 @@ inline double clockSeconds()
 }
 
 /**
- * After time jumped back to stamp: clears *buffer (tf2_ros::Buffer::clear(), the static transforms too) when it
- * still holds target <- source data newer than stamp + tolerance, i.e. the old run's. Under /use_sim_time
- * tf2_ros::TransformListener has usually cleared it already when /clock went back (and may already hold the new
- * run's first transforms, which are kept); with wall time and looping stamps it never does, and the old data would
- * make tf2 refuse every new transform (TF_OLD_DATA) for most of the loop. @return true when cleared.
+ * After time jumped back to stamp: clears *buffer (tf2_ros::Buffer::clear()) when it still holds target <- source
+ * data newer than stamp + tolerance, i.e. the old run's, and puts the static transforms back (clear() drops them
+ * too, and a latched /tf_static is not sent again). Under /use_sim_time tf2_ros::TransformListener has usually
+ * cleared it already when /clock went back (and may already hold the new run's first transforms, which are kept);
+ * with wall time and looping stamps it never does, and the old data would make tf2 refuse every new transform
+ * (TF_OLD_DATA) for most of the loop. @return true when cleared.
  */
 inline bool clearStaleTf(tf2_ros::Buffer* buffer, const std::string& target, const std::string& source,
                          const ros::Time& stamp, double tolerance)
@@ -53,7 +55,34 @@ inline bool clearStaleTf(tf2_ros::Buffer* buffer, const std::string& target, con
     const geometry_msgs::TransformStamped t = buffer->lookupTransform(target, source, ros::Time(0));
     if (t.header.stamp.toSec() > stamp.toSec() + tolerance)
     {
+      // Static transforms are those whose latest transform to their parent is stamped 0.
+      std::vector<geometry_msgs::TransformStamped> statics;
+      std::vector<std::string> frames;
+      buffer->_getFrameStrings(frames);
+      for (const std::string& frame : frames)
+      {
+        std::string parent;
+        try
+        {
+          if (buffer->_getParent(frame, ros::Time(0), parent))
+          {
+            const geometry_msgs::TransformStamped s = buffer->lookupTransform(parent, frame, ros::Time(0));
+            if (s.header.stamp.isZero())
+            {
+              statics.push_back(s);
+            }
+          }
+        }
+        catch (const tf2::TransformException&)
+        {
+          // not a usable edge: nothing to keep
+        }
+      }
       buffer->clear();
+      for (const geometry_msgs::TransformStamped& s : statics)
+      {
+        buffer->setTransform(s, "semantic_places time-jump reset", true);
+      }
       return true;
     }
   }

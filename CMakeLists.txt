@@ -557,6 +557,36 @@ endif()
 # [fusion end]
 
 # [system begin]
+# -- polygon labelling (issue 9): named polygons in map metres -> label image (ROS-free, own shared library).
+add_library(${PROJECT_NAME}_polygon_labels SHARED
+  src/core/polygon_labels.cpp
+)
+target_include_directories(${PROJECT_NAME}_polygon_labels PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_polygon_labels PUBLIC ${PROJECT_NAME}_core PRIVATE yaml-cpp)
+set_target_properties(${PROJECT_NAME}_polygon_labels PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(label_map src/tools/label_map.cpp)
+target_link_libraries(label_map ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_polygon_labels ${PROJECT_NAME}_core)
+# train --maps MAP.yaml --polygons ROOMS.yaml: labels the map first (train is defined with the core tools above).
+target_link_libraries(train ${PROJECT_NAME}_polygon_labels)
+install(TARGETS ${PROJECT_NAME}_polygon_labels
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS label_map
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_polygon_labels test/unit/test_polygon_labels.cpp)
+  target_compile_definitions(test_polygon_labels PRIVATE PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_polygon_labels ${PROJECT_NAME}_polygon_labels ${PROJECT_NAME}_core GTest::gtest_main)
+  # label_map and train --polygons as a user runs them (exit codes, messages, files), on test/data/sim_world.
+  catkin_add_gtest(test_label_map_tool test/unit/test_label_map_tool.cpp)
+  target_compile_definitions(test_label_map_tool PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_label_map_tool ${PROJECT_NAME}_core GTest::gtest_main)
+  add_dependencies(test_label_map_tool label_map train)
+endif()
 # [system end]
 
 # [reltime begin]

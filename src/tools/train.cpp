@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/place_model.h"
+#include "semantic_places/core/polygon_labels.h"
 #include "semantic_places/core/scan_sequence.h"
 #include "semantic_places/core/training.h"
 #include "tool_common.h"
@@ -47,6 +50,9 @@ int main(int argc, char** argv)
                  "(--scans).");
   args.option("maps", "MAP.yaml", "labelled maps (map_server YAML with a labels section) to simulate scans in", "",
               true);
+  args.option("polygons", "ROOMS.yaml",
+              "label the single --maps map with these named polygons first (as label_map does; the map's own "
+              "labels are replaced)");
   args.option("scans", "S.jsonl", "labelled scan sequences (*.scans.jsonl) to add as examples", "", true);
   args.option("out", "MODEL.yaml", "model file to write", "", false, true);
   args.option("classes", "a,b,c",
@@ -123,11 +129,54 @@ int main(int argc, char** argv)
     std::cerr << "train: error: " << msg << "\n";
     return tools::EXIT_BAD_INPUT;
   };
-  const auto maps = args.getAll("maps");
+  auto maps = args.getAll("maps");
   const auto scan_files = args.getAll("scans");
   if (maps.empty() && scan_files.empty())
   {
     return bad("give --maps and/or --scans");
+  }
+  // --polygons: label the one map in a private folder (removed on exit) and train on that labelled map.
+  struct TempDir
+  {
+    std::string path;
+    ~TempDir()
+    {
+      std::error_code ec;
+      if (!path.empty())
+      {
+        std::filesystem::remove_all(path, ec);
+      }
+    }
+  } polygon_dir;
+  if (args.has("polygons"))
+  {
+    if (maps.size() != 1)
+    {
+      return bad("--polygons labels exactly one map: give one --maps MAP.yaml");
+    }
+    std::string perr;
+    LabelledMap unlabelled, labelled;
+    PolygonLabels polygons;
+    if (!LabelledMap::load(maps[0], &unlabelled, &perr) || !loadPolygonLabels(args.get("polygons"), &polygons, &perr) ||
+        !rasterisePolygonLabels(unlabelled, polygons, args.get("polygons"), &labelled, &perr))
+    {
+      return bad(perr);
+    }
+    std::string pattern = (std::filesystem::temp_directory_path() / "semantic_places_train.XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr)
+    {
+      std::cerr << "train: error: cannot create a temporary folder\n";
+      return tools::EXIT_FAILURE_OTHER;
+    }
+    polygon_dir.path = pattern;
+    if (!saveLabelledMapAs(labelled, polygon_dir.path + "/labelled.yaml", &perr))
+    {
+      std::cerr << "train: error: " << perr << "\n";
+      return tools::EXIT_FAILURE_OTHER;
+    }
+    maps[0] = polygon_dir.path + "/labelled.yaml";
+    std::cerr << "labelled " << args.get("maps") << " with " << polygons.polygons.size() << " polygon(s) from "
+              << args.get("polygons") << std::endl;
   }
   long long seed = 0, samples = 0, beams = 0, rounds = 0, threads = 0, realisations = 0;
   double fov_deg = 0, max_range = 0, noise = 0, radius = 0, vfrac = 0, clutter = 0, dropout = 0;
@@ -379,7 +428,8 @@ int main(int argc, char** argv)
   va << report.validation_accuracy;
   model.training = {
       {"note", args.get("note")},
-      {"maps", joined(maps)},
+      {"maps", joined(args.getAll("maps")) +
+                   (args.has("polygons") ? " (labelled by the polygons of " + args.get("polygons") + ")" : "")},
       {"scans", joined(scan_files)},
       {"class_map", class_map.toString()},
       {"seed", std::to_string(seed)},

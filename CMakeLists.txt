@@ -166,13 +166,15 @@ endforeach()
 # =====================================================================================================================
 # Replaying any bag offline into a report (issue 9 item 3): the replay_report tool and its tests.
 # [replay begin]
-add_executable(replay_report src/tools/replay_report.cpp)
+add_executable(replay_report src/tools/replay_report.cpp src/tools/replay_localization.cpp)
 # Where the tool finds the default models (laser_180 / laser_360): the source tree (devel space), then the install space.
 target_compile_definitions(replay_report PRIVATE SEMANTIC_PLACES_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   SEMANTIC_PLACES_INSTALL_MODELS_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
 target_include_directories(replay_report SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(replay_report ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_ros
-  ${PROJECT_NAME}_core ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
+# The localizer pass (replay_localization.cpp) links the MRPT-based localization library, the semantic map the
+# fusion library.
+target_link_libraries(replay_report ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_localization ${PROJECT_NAME}_fusion
+  ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
 add_dependencies(replay_report ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS replay_report
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

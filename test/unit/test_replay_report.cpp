@@ -121,6 +121,69 @@ TEST(ReplayReport, SimulatedBagGivesTheFullReport)
     visited += room["scans"].get<int>() > 0 ? 1 : 0;
   }
   EXPECT_GE(visited, 2);
+  // The localizer (global start, semantic_laser): on the simulated 360 deg scans in their own map it converges at
+  // the first update and tracks within centimetres (measured: median 0.008 m, final 0.005 m).
+  const nlohmann::json& loc = j["localization"];
+  ASSERT_TRUE(loc.is_object()) << r.output;
+  EXPECT_EQ(loc["start"].get<std::string>(), "global");
+  EXPECT_GT(loc["updates"].get<int>(), 50);
+  EXPECT_TRUE(loc["converged_at_end"].get<bool>());
+  EXPECT_EQ(loc["ground_truth"].get<std::string>(), "/ground_truth/pose");
+  EXPECT_LT(loc["final_error_xy"].get<double>(), 0.3);
+  EXPECT_LT(loc["median_error_xy"].get<double>(), 0.3);
+  EXPECT_FALSE(loc["settled_below_0_5m_s"].is_null());
+  ASSERT_EQ(loc["per_update"].size(), loc["updates"].get<std::size_t>());
+  EXPECT_TRUE(loc["per_update"][0].contains("error_xy"));
+  // The semantic map: the fusion engine decided some rooms from the place output and the simulated detections.
+  const nlohmann::json& fusion = j["fusion"];
+  ASSERT_TRUE(fusion.is_object());
+  EXPECT_EQ(fusion["place_observations"].get<int>(), 600);
+  EXPECT_GT(fusion["detections_used"].get<int>(), 0);
+  EXPECT_GT(fusion["object_instances"].get<int>(), 0);
+  int decided = 0;
+  for (const auto& room : j["rooms"])
+  {
+    decided += room["label"].get<std::string>() != "unknown" ? 1 : 0;
+  }
+  EXPECT_GE(decided, 2);
+}
+
+TEST(ReplayReport, LocalizationIsOptionalAndItsOptionsAreChecked)
+{
+  const std::string bag = std::string(PACKAGE_DIR) + "/test/data/sim_run.bag";
+  const std::string map = std::string(PACKAGE_DIR) + "/test/data/sim_world/map.yaml";
+  const std::string out = tempDir("noloc");
+  Result r = run("--bag " + bag + " --map " + map + " --no-localization --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = readJson(out + "/report.json");
+  EXPECT_TRUE(j["localization"].is_null());
+  EXPECT_EQ(j["fusion"]["room_poses"].get<std::string>(), "odometry on the map");
+  EXPECT_TRUE(exists(out + "/semantic_map.png"));
+  r = run("--bag " + bag + " --map " + map + " --initial-pose 1,2 --out " + tempDir("badpose"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--initial-pose"), std::string::npos) << r.output;
+  r = run("--bag " + bag + " --map " + map + " --loc-mode magic --out " + tempDir("badmode"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("magic"), std::string::npos) << r.output;
+  r = run("--bag " + bag + " --map " + map + " --truth-from-odom --out " + tempDir("badtruth"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--map-odom"), std::string::npos) << r.output;
+}
+
+TEST(ReplayReport, TrackingFromAnInitialPoseStaysOnTheTruth)
+{
+  // The first ground-truth pose of the shipped bag, as a user would give it from rviz's 2D Pose Estimate.
+  const std::string out = tempDir("tracking");
+  const Result r = run(std::string("--bag ") + PACKAGE_DIR + "/test/data/sim_run.bag --map " + PACKAGE_DIR +
+                       "/test/data/sim_world/map.yaml --loc-mode semantic --particles 1000 --initial-pose " +
+                       "9.075,5.375,0.745 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = readJson(out + "/report.json");
+  const nlohmann::json& loc = j["localization"];
+  ASSERT_TRUE(loc.is_object());
+  EXPECT_EQ(loc["mode"].get<std::string>(), "semantic");
+  EXPECT_NE(loc["start"].get<std::string>().find("initial pose"), std::string::npos);
+  EXPECT_LT(loc["median_error_xy"].get<double>(), 1.0);
 }
 
 TEST(ReplayReport, RealBagsGiveAReportEach)

@@ -588,6 +588,9 @@ if(CATKIN_ENABLE_TESTING)
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(test_label_map_tool ${PROJECT_NAME}_core GTest::gtest_main)
   add_dependencies(test_label_map_tool label_map train)
+  # launch/semantic_places.launch on the real Intel bag with rviz under Xvfb (skips without SEMANTIC_PLACES_DATA).
+  add_rostest(test/rostest/system_real_bag.test DEPENDENCIES ${PROJECT_NAME}_nodelets
+    ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_fusion_nodelets)
 endif()
 # [system end]
 

@@ -1,0 +1,112 @@
+#!/usr/bin/env python3
+"""The whole system on a real bag in rviz: run under xvfb-run by test/rostest/system_real_bag.test.
+
+Skips (with the reason) when ~data ($SEMANTIC_PLACES_DATA) is empty or lacks the Intel bag and map.
+1. The system's outputs on the Intel bag: /map (the labelled drawing, frame map), /particlecloud (frame map),
+   /place (the classifier's labels) and /place_markers.
+2. rviz with ~config (rviz/semantic_places_system.rviz): screenshots every 2 s until the map's free grey covers
+   MIN_MAP_PIXELS, the particle green (120; 255; 0) ~min_particle_pixels and the place-label colours of the
+   classifier's palette (corridor, room, doorway) ~min_label_pixels more than in the control; rviz must keep running.
+3. Control: the same config with the PoseArray and every MarkerArray display disabled: the map stays, the particle
+   green (at most 20 pixels) and the label colours (at least ~min_label_pixels fewer) go.
+The screenshots go next to the test's XML result (build/test_results/semantic_places/).
+"""
+import os
+import sys
+import time
+
+import rospy
+import rostest
+from geometry_msgs.msg import PoseArray
+from nav_msgs.msg import OccupancyGrid
+from semantic_places.msg import PlaceClassification
+from visualization_msgs.msg import MarkerArray
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rviz_screenshot  # noqa: E402 (test/ros is not a package)
+
+PARTICLE_GREEN = (120, 255, 0)  # the PoseArray display's colour in the config
+MAP_FREE_GREY = (192, 192, 192)  # free cells of the Map display, as rendered
+# The PlaceClassifier's place_markers palette (src/nodelets/place_classifier_nodelet.cpp): corridor, room, doorway.
+LABEL_COLOURS = [(255, 217, 0), (25, 102, 255), (255, 0, 255)]
+MIN_MAP_PIXELS = 10000
+TOLERANCE = 40
+
+
+def colour_pixels(png):
+    """Pixels near the particle green, the map's free grey and the label colours in png."""
+    counts = {'particles': 0, 'map': 0, 'labels': 0}
+    for n, rgb in rviz_screenshot.colour_histogram(png):
+        if rviz_screenshot.near(rgb, PARTICLE_GREEN, TOLERANCE):
+            counts['particles'] += n
+        if rviz_screenshot.near(rgb, MAP_FREE_GREY, 8):
+            counts['map'] += n
+        if any(rviz_screenshot.near(rgb, c, TOLERANCE) for c in LABEL_COLOURS):
+            counts['labels'] += n
+    return counts
+
+
+class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
+
+    TMP_PREFIX = 'rviz_real_bag_'
+
+    def test_real_bag_shows_map_labels_and_particles(self):
+        data = rospy.get_param('~data', '')
+        bag = os.path.join(data, 'scans', 'intel.bag')
+        map_yaml = os.path.join(data, 'maps', 'ipa_vrf_intel', 'map.yaml')
+        if not data or not os.path.exists(bag) or not os.path.exists(map_yaml):
+            self.skipTest('SEMANTIC_PLACES_DATA is not set or lacks scans/intel.bag and maps/ipa_vrf_intel: '
+                          'the real-bag system test needs the shared data')
+        config = rospy.get_param('~config')
+        min_particles = rospy.get_param('~min_particle_pixels', 300)
+        min_labels = rospy.get_param('~min_label_pixels', 100)
+
+        # 1. The outputs.
+        grid = rospy.wait_for_message('/map', OccupancyGrid, timeout=20.0)
+        self.assertEqual(grid.header.frame_id, 'map')
+        self.assertAlmostEqual(grid.info.resolution, 0.043, places=3)
+        cloud = rospy.wait_for_message('/particlecloud', PoseArray, timeout=20.0)
+        self.assertEqual(cloud.header.frame_id, 'map')
+        self.assertGreater(len(cloud.poses), 50)
+        place = rospy.wait_for_message('/place', PlaceClassification, timeout=20.0)
+        self.assertEqual(sorted(place.class_names), ['corridor', 'doorway', 'room'])
+        self.assertGreaterEqual(place.raw_label, 0)
+
+        # 2. rviz with the shipped config.
+        counts, shot, elapsed = self.shootUntil(
+            config, 'system_real_bag.png', colour_pixels,
+            lambda c: c['particles'] >= min_particles and c['map'] >= MIN_MAP_PIXELS and c['labels'] >= 2 * min_labels,
+            24.0)
+        rospy.loginfo('real bag shot %s after %.1f s: pixels %s', shot, elapsed, counts)
+        self.assertGreaterEqual(counts['map'], MIN_MAP_PIXELS, 'rviz shows no map (%s) in %s' % (counts, shot))
+        self.assertGreaterEqual(counts['particles'], min_particles,
+                                'rviz shows no particle cloud (%s) in %s' % (counts, shot))
+
+        # 3. Control: no PoseArray, no MarkerArray displays.
+        with open(config) as f:
+            text = f.read()
+        control_text = rviz_screenshot.disable_display(rviz_screenshot.disable_display(text, 'rviz/PoseArray'),
+                                                       'rviz/MarkerArray')
+        self.assertNotEqual(control_text, text)
+        control = os.path.join(self.tmp, 'control.rviz')
+        with open(control, 'w') as f:
+            f.write(control_text)
+        self.startRviz(control)
+        time.sleep(min(elapsed, 10.0) + 2.0)
+        self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
+        control_shot = self.shoot('system_real_bag_control.png')
+        self.stopRviz()
+        control_counts = colour_pixels(control_shot)
+        rospy.loginfo('control shot %s: pixels %s', control_shot, control_counts)
+        self.assertGreaterEqual(control_counts['map'], MIN_MAP_PIXELS,
+                                'control rviz shows no map (%s) in %s' % (control_counts, control_shot))
+        self.assertLessEqual(control_counts['particles'], 20,
+                             'particle green without the cloud display (%s) in %s' % (control_counts, control_shot))
+        self.assertGreaterEqual(counts['labels'] - control_counts['labels'], min_labels,
+                                'place label colours: %d pixels with the markers (%s), %d without (%s)' %
+                                (counts['labels'], shot, control_counts['labels'], control_shot))
+
+
+if __name__ == '__main__':
+    rospy.init_node('rviz_real_bag_test')
+    rostest.rosrun('semantic_places', 'system_real_bag', RvizRealBag)

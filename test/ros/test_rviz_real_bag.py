@@ -55,8 +55,11 @@ class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
         bag = os.path.join(data, 'scans', 'intel.bag')
         map_yaml = os.path.join(data, 'maps', 'ipa_vrf_intel', 'map.yaml')
         if not data or not os.path.exists(bag) or not os.path.exists(map_yaml):
-            self.skipTest('SEMANTIC_PLACES_DATA is not set or lacks scans/intel.bag and maps/ipa_vrf_intel: '
-                          'the real-bag system test needs the shared data')
+            reason = ('SKIPPED: SEMANTIC_PLACES_DATA is not set or lacks scans/intel.bag and maps/ipa_vrf_intel: '
+                      'the real-bag system test needs the shared data')
+            rospy.logwarn(reason)
+            print(reason)
+            self.skipTest(reason)
         config = rospy.get_param('~config')
         min_particles = rospy.get_param('~min_particle_pixels', 300)
         min_labels = rospy.get_param('~min_label_pixels', 100)

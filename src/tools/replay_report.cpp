@@ -316,6 +316,52 @@ cv::Mat mapPicture(const LabelledMap& map)
   return img;
 }
 
+/**
+ * The mass table in the classifier's classes: the table's classes renamed by class_map (office=room, ...) and merged,
+ * the masses relearned (Eq. 10-13, learnMasses) from the incidence counts the table stores (a_i^k * places_k);
+ * the frame is the classifier classes that have training places after the renaming (e.g. corridor, room).
+ */
+bool massesInClasses(const MassTable& table, const ClassMap& class_map, const std::vector<std::string>& classes,
+                     MassTable* out, std::string* error)
+{
+  IncidenceCounts counts;
+  for (const auto& [name, n] : table.places)
+  {
+    counts.places[class_map.apply(name)] += n;
+  }
+  for (const auto& [object, a] : table.incidence)
+  {
+    for (std::size_t k = 0; k < a.size() && k < table.classes.size(); ++k)
+    {
+      const auto places = table.places.find(table.classes[k]);
+      if (places != table.places.end())
+      {
+        counts.seen_in[object][class_map.apply(table.classes[k])] +=
+            static_cast<int>(std::lround(a[k] * places->second));
+      }
+    }
+  }
+  std::vector<std::string> frame;
+  for (const std::string& c : classes)
+  {
+    if (counts.places.count(c) > 0 && counts.places[c] > 0)
+    {
+      frame.push_back(c);
+    }
+  }
+  if (frame.size() < 2)
+  {
+    *error = "fewer than two of the classifier's classes have training places in the mass table after --class-map";
+    return false;
+  }
+  if (!learnMasses(counts, frame, table.discount_n0, out, error))
+  {
+    return false;
+  }
+  out->source = table.source + "; renamed by the class map and merged into the classifier's classes";
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -357,6 +403,11 @@ int main(int argc, char** argv)
               "laser in the base frame (m, m, rad); default: the bag's base -> scan frame transform on /tf_static, "
               "else 0,0,0");
   args.option("masses", "F.yaml", "Dempster-Shafer masses of the object types (default: config/ds_masses.yaml)");
+  args.option("fusion-classes", "WHICH",
+              "classes of the semantic map: 'model' (the mass table renamed by --class-map and merged into the "
+              "classifier's classes, so that place output and objects vote in one frame) or 'masses' (the table's "
+              "own classes, e.g. office, kitchen: the classifier then only supports corridor)",
+              "model");
   args.option("objects-topic", "TOPIC",
               "semantic_places/ObjectDetections topic fused with the place output ('' for none)", "/camera/objects");
   args.option("camera-frame", "FRAME", "frame of the detections' bearing/range (child of --base-frame on /tf_static)",
@@ -849,6 +900,20 @@ int main(int argc, char** argv)
     {
       return bad(error);
     }
+    const std::string fusion_classes = args.get("fusion-classes");
+    if (fusion_classes == "model")
+    {
+      MassTable merged;
+      if (!massesInClasses(masses, class_map, classes, &merged, &error))
+      {
+        return bad(masses_path + ": " + error);
+      }
+      masses = merged;
+    }
+    else if (fusion_classes != "masses")
+    {
+      return bad("--fusion-classes: expected model or masses, got '" + fusion_classes + "'");
+    }
     if (!segmentRooms(grid, SegmentationConfig(), {}, cv::Mat(), &seg, &error))
     {
       std::cerr << "replay_report: " << args.get("map") << ": room segmentation failed: " << error << "\n";
@@ -929,6 +994,22 @@ int main(int argc, char** argv)
       cv::Mat img = mapPicture(*map);
       const std::vector<std::string>& fused_classes = fusion.classes();
       std::map<std::string, std::size_t> decided;
+      // The map's own label per room (majority of its labelled cells, renamed by --class-map in the model's classes),
+      // to score the decisions.
+      std::map<int, std::map<std::string, std::size_t>> truth_cells;
+      for (int r = 0; r < map->height(); ++r)
+      {
+        for (int c = 0; c < map->width(); ++c)
+        {
+          const int id = seg.labels().at<int>(r, c);
+          if (id > 0 && map->classId(c, r) != 0)
+          {
+            const std::string& name = map->className(c, r);
+            ++truth_cells[id][fusion_classes == "model" ? class_map.apply(name) : name];
+          }
+        }
+      }
+      std::size_t scored = 0, correct = 0;
       for (const Room& room : seg.rooms())
       {
         const RoomState* state = fusion.room(room.id);
@@ -953,7 +1034,23 @@ int main(int argc, char** argv)
           seg.worldToCell(room.centroid_x, room.centroid_y, &c, &r);
           cv::putText(img, label, cv::Point(c - 20, r), cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0), 1);
         }
+        std::string truth = UNLABELLED_CLASS;
+        std::size_t truth_n = 0;
+        for (const auto& [name, n] : truth_cells[room.id])
+        {
+          if (n > truth_n)
+          {
+            truth_n = n;
+            truth = name;
+          }
+        }
+        if (k >= 0 && truth != UNLABELLED_CLASS)
+        {
+          ++scored;
+          correct += truth == label ? 1 : 0;
+        }
         rooms_json.push_back({{"id", room.id},
+                              {"map_label", truth},
                               {"area_m2", room.area},
                               {"is_corridor", room.is_corridor},
                               {"label", label},
@@ -981,6 +1078,8 @@ int main(int argc, char** argv)
       legend(cv::Scalar(150, 150, 150), "unknown");
       fusion_json = {{"engine", "SemanticMap (Dempster-Shafer, ds_fusion.h), FusionConfig defaults"},
                      {"masses", masses_path},
+                     {"classes", fusion.classes()},
+                     {"fusion_classes", args.get("fusion-classes")},
                      {"rule", combinationRuleName(fusion.config().rule)},
                      {"decision", fusionDecisionName(fusion.config().decision)},
                      {"room_poses", run_localizer ? "localizer (after its first convergence)" : "odometry on the map"},
@@ -989,7 +1088,11 @@ int main(int argc, char** argv)
                      {"detections_used", detections_used},
                      {"object_instances", fusion.landmarks().size()},
                      {"rooms", seg.rooms().size()},
-                     {"rooms_decided", decided}};
+                     {"rooms_decided", decided},
+                     {"rooms_scored", scored},
+                     {"rooms_correct", correct},
+                     {"room_accuracy",
+                      scored > 0 ? nlohmann::json(static_cast<double>(correct) / scored) : nlohmann::json(nullptr)}};
       if (!save("semantic_map.png", img))
       {
         return tools::EXIT_FAILURE_OTHER;
@@ -1077,6 +1180,11 @@ int main(int argc, char** argv)
     for (const auto& [name, n] : fusion_json["rooms_decided"].items())
     {
       md << " " << name << " " << n;
+    }
+    if (fusion_json["rooms_scored"].get<std::size_t>() > 0)
+    {
+      md << "; " << fusion_json["rooms_correct"] << " of " << fusion_json["rooms_scored"]
+         << " decided rooms agree with the map's labels";
     }
     md << "\n";
   }

@@ -146,6 +146,10 @@ TEST(ReplayReport, SimulatedBagGivesTheFullReport)
     decided += room["label"].get<std::string>() != "unknown" ? 1 : 0;
   }
   EXPECT_GE(decided, 2);
+  // In the classifier's classes (default --fusion-classes model): corridor and room; measured 5 of 7 decided rooms
+  // agree with the map's labels.
+  EXPECT_EQ(fusion["classes"], nlohmann::json({"corridor", "room"}));
+  EXPECT_GE(fusion["rooms_correct"].get<int>(), 3);
 }
 
 TEST(ReplayReport, LocalizationIsOptionalAndItsOptionsAreChecked)

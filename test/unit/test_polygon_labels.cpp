@@ -260,5 +260,5 @@ TEST(PolygonLabels, SimWorldExampleReproducesMostOfTheWorldsLabels)
     }
   }
   ASSERT_GT(free_labelled, 0u);
-  EXPECT_GT(static_cast<double>(agree) / free_labelled, 0.97);
+  EXPECT_EQ(agree, free_labelled);  // measured: all 731,244 (the rooms are rectangles)
 }

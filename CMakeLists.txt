@@ -166,7 +166,7 @@ endforeach()
 # =====================================================================================================================
 # Replaying any bag offline into a report (issue 9 item 3): the replay_report tool and its tests.
 # [replay begin]
-add_executable(replay_report src/tools/replay_report.cpp src/tools/replay_localization.cpp)
+add_executable(replay_report src/tools/replay_localization.cpp src/tools/replay_report.cpp)
 # Where the tool finds the default models (laser_180 / laser_360): the source tree (devel space), then the install space.
 target_compile_definitions(replay_report PRIVATE SEMANTIC_PLACES_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   SEMANTIC_PLACES_INSTALL_MODELS_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The whole system on a real bag in rviz: run under xvfb-run by test/rostest/system_real_bag.test.
+"""The whole system on a real bag in rviz on its own Xvfb: run by test/rostest/system_real_bag.test.
 
 Skips (with the reason) when ~data ($SEMANTIC_PLACES_DATA) is empty or lacks the Intel bag and map.
 1. The system's outputs on the Intel bag: /map (the labelled drawing, frame map), /particlecloud (frame map),
@@ -12,6 +12,7 @@ Skips (with the reason) when ~data ($SEMANTIC_PLACES_DATA) is empty or lacks the
 The screenshots go next to the test's XML result (build/test_results/semantic_places/).
 """
 import os
+import subprocess
 import sys
 import time
 
@@ -46,9 +47,33 @@ def colour_pixels(png):
     return counts
 
 
+def start_xvfb():
+    """Starts Xvfb on a display it picks itself (-displayfd: no race with other X servers on the machine, which
+    xvfb-run -a has) and points DISPLAY at it; returns the process."""
+    read_fd, write_fd = os.pipe()
+    xvfb = subprocess.Popen(['Xvfb', '-displayfd', str(write_fd), '-screen', '0', '1280x900x24', '-nolisten', 'tcp'],
+                            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write_fd)
+    with os.fdopen(read_fd) as f:
+        display = f.readline().strip()
+    if not display:
+        raise RuntimeError('Xvfb did not start (exit code %s)' % xvfb.poll())
+    os.environ['DISPLAY'] = ':' + display
+    return xvfb
+
+
 class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
 
     TMP_PREFIX = 'rviz_real_bag_'
+
+    @classmethod
+    def setUpClass(cls):
+        cls.xvfb = start_xvfb()
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.xvfb.terminate()
+        cls.xvfb.wait(10)
 
     def test_real_bag_shows_map_labels_and_particles(self):
         data = rospy.get_param('~data', '')

@@ -166,13 +166,15 @@ endforeach()
 # =====================================================================================================================
 # Replaying any bag offline into a report (issue 9 item 3): the replay_report tool and its tests.
 # [replay begin]
-add_executable(replay_report src/tools/replay_report.cpp)
+add_executable(replay_report src/tools/replay_localization.cpp src/tools/replay_report.cpp)
 # Where the tool finds the default models (laser_180 / laser_360): the source tree (devel space), then the install space.
 target_compile_definitions(replay_report PRIVATE SEMANTIC_PLACES_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   SEMANTIC_PLACES_INSTALL_MODELS_DIR="${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/models")
 target_include_directories(replay_report SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(replay_report ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_ros
-  ${PROJECT_NAME}_core ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
+# The localizer pass (replay_localization.cpp) links the MRPT-based localization library, the semantic map the
+# fusion library.
+target_link_libraries(replay_report ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_localization ${PROJECT_NAME}_fusion
+  ${PROJECT_NAME}_segmentation ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES} nlohmann_json::nlohmann_json)
 add_dependencies(replay_report ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS replay_report
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -557,6 +559,39 @@ endif()
 # [fusion end]
 
 # [system begin]
+# -- polygon labelling (issue 9): named polygons in map metres -> label image (ROS-free, own shared library).
+add_library(${PROJECT_NAME}_polygon_labels SHARED
+  src/core/polygon_labels.cpp
+)
+target_include_directories(${PROJECT_NAME}_polygon_labels PUBLIC include)
+target_link_libraries(${PROJECT_NAME}_polygon_labels PUBLIC ${PROJECT_NAME}_core PRIVATE yaml-cpp)
+set_target_properties(${PROJECT_NAME}_polygon_labels PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+add_executable(label_map src/tools/label_map.cpp)
+target_link_libraries(label_map ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_polygon_labels ${PROJECT_NAME}_core)
+# train --maps MAP.yaml --polygons ROOMS.yaml: labels the map first (train is defined with the core tools above).
+target_link_libraries(train ${PROJECT_NAME}_polygon_labels)
+install(TARGETS ${PROJECT_NAME}_polygon_labels
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(TARGETS label_map
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_polygon_labels test/unit/test_polygon_labels.cpp)
+  target_compile_definitions(test_polygon_labels PRIVATE PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_polygon_labels ${PROJECT_NAME}_polygon_labels ${PROJECT_NAME}_core GTest::gtest_main)
+  # label_map and train --polygons as a user runs them (exit codes, messages, files), on test/data/sim_world.
+  catkin_add_gtest(test_label_map_tool test/unit/test_label_map_tool.cpp)
+  target_compile_definitions(test_label_map_tool PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}" PACKAGE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(test_label_map_tool ${PROJECT_NAME}_core GTest::gtest_main)
+  add_dependencies(test_label_map_tool label_map train)
+  # launch/semantic_places.launch on the real Intel bag with rviz under Xvfb (skips without SEMANTIC_PLACES_DATA).
+  add_rostest(test/rostest/system_real_bag.test DEPENDENCIES ${PROJECT_NAME}_nodelets
+    ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_fusion_nodelets)
+endif()
 # [system end]
 
 # [reltime begin]

@@ -563,6 +563,22 @@ endif()
 # [reltime end]
 
 # [soak begin]
+# -- soak test and fault injection (issue 10, item 4): rostests only, no code of their own; docs/reliability.md.
+if(CATKIN_ENABLE_TESTING)
+  # The whole system on a long generated run at 10x (short version; `make soak` runs it for SOAK_MINUTES).
+  add_rostest(test/rostest/soak.test DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_localization_nodelets
+    ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_vision_nodelets ${PROJECT_NAME}_fusion_nodelets
+    simulate_run generate_world evaluate)
+  # Fault injection on the whole system: unload/reload of every nodelet and kill -9 of a respawned node
+  # (faults_nodelets.test); tf drop-out and topic floods (faults_input.test). One test node, ~cases selects.
+  add_rostest_gtest(test_faults test/rostest/faults_nodelets.test test/ros/test_faults.cpp)
+  target_include_directories(test_faults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_faults ${catkin_LIBRARIES})
+  add_dependencies(test_faults ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_nodelets
+    ${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_vision_nodelets
+    ${PROJECT_NAME}_fusion_nodelets place_classifier_node)
+  add_rostest(test/rostest/faults_input.test DEPENDENCIES test_faults)
+endif()
 # [soak end]
 
 # ---------------------------------------------------------------------------------------------------------------------

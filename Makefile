@@ -37,6 +37,7 @@ help:
 	@echo "make bench  - benchmarks (tables on stdout, JSON in bench_results/)"
 	@echo "make models - retrain the shipped default models in models/ from generated buildings"
 	@echo "make test-data - regenerate the small simulated bag in test/data/ used by the rostests"
+	@echo "make soak   - the whole system on a generated run at 10x for SOAK_MINUTES (10); memory, drops, labels"
 
 deps:
 	@bash dev/install_deps.sh
@@ -107,3 +108,13 @@ replay: build
 	@test -n "$(BAG)" || { echo "usage: make replay BAG=path.bag [MODEL=m.yaml] [MAP=map.yaml] [OUT=dir]"; exit 2; }
 	$(SETUP) && $(WS)/devel/lib/semantic_places/replay_report --bag $(abspath $(BAG)) --out $(abspath $(OUT)) \
 	  $(if $(MODEL),--model $(abspath $(MODEL))) $(if $(MAP),--map $(abspath $(MAP)))
+
+# make soak [SOAK_MINUTES=10]: the whole system on a generated run played at 10x for SOAK_MINUTES (issue 10, item 4;
+# docs/reliability.md); memory curve and summary in .ws/soak/. `make test` runs a 75 s version (soak.test).
+.PHONY: soak
+SOAK_MINUTES ?= 10
+soak: build
+	mkdir -p $(WS)/ros_home/log $(WS)/soak
+	$(SETUP) && $(TEST_ENV) rostest semantic_places soak.test duration:=$$(( $(SOAK_MINUTES) * 60 )) \
+	  time_limit:=$$(( $(SOAK_MINUTES) * 120 + 600 )) csv_out:=$(WS)/soak/memory.csv summary_out:=$(WS)/soak/summary.json
+	@cat $(WS)/soak/summary.json

@@ -506,7 +506,17 @@ bool SemanticFusionNodelet::lookup(const std::string& frame, const ros::Time& st
 {
   try
   {
-    *t = tf_buffer_->lookupTransform(map_frame_, frame, stamp, ros::Duration(tf_timeout_));
+    // Wait ~tf_timeout in ROS time, and at most as long in wall time: a ros::Duration timeout alone never ends once a
+    // simulated clock stops (bag paused or ended), and the blocked callback would hold this nodelet's queue,
+    // services included (found by test/rostest/soak.test).
+    const ros::Time until = ros::Time::now() + ros::Duration(tf_timeout_);
+    const ros::WallTime wall_until = ros::WallTime::now() + ros::WallDuration(tf_timeout_);
+    while (!tf_buffer_->canTransform(map_frame_, frame, stamp) && ros::Time::now() < until &&
+           ros::WallTime::now() < wall_until)
+    {
+      ros::WallDuration(0.001).sleep();
+    }
+    *t = tf_buffer_->lookupTransform(map_frame_, frame, stamp);
     return true;
   }
   catch (const tf2::TransformException& e)

@@ -591,6 +591,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/soak.test DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_localization_nodelets
     ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_vision_nodelets ${PROJECT_NAME}_fusion_nodelets
     simulate_run generate_world evaluate)
+  # The same with a 60 s bag looped by rosbag play -l (needs the classifier's and localizer's reset on time jumps).
+  add_rostest(test/rostest/soak_loop.test DEPENDENCIES ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_localization_nodelets
+    ${PROJECT_NAME}_door_nodelets ${PROJECT_NAME}_vision_nodelets ${PROJECT_NAME}_fusion_nodelets
+    simulate_run generate_world evaluate)
   # Fault injection on the whole system: unload/reload of every nodelet and kill -9 of a respawned node
   # (faults_nodelets.test); tf drop-out and topic floods (faults_input.test). One test node, ~cases selects.
   add_rostest_gtest(test_faults test/rostest/faults_nodelets.test test/ros/test_faults.cpp)

@@ -37,7 +37,7 @@ help:
 	@echo "make bench  - benchmarks (tables on stdout, JSON in bench_results/)"
 	@echo "make models - retrain the shipped default models in models/ from generated buildings"
 	@echo "make test-data - regenerate the small simulated bag in test/data/ used by the rostests"
-	@echo "make soak   - the whole system on a generated run at 10x for SOAK_MINUTES (10); memory, drops, labels"
+	@echo "make soak   - the whole system on a generated run at 10x for SOAK_MINUTES (10; SOAK_LOOP=1: looped bag)"
 
 deps:
 	@bash dev/install_deps.sh
@@ -109,12 +109,15 @@ replay: build
 	$(SETUP) && $(WS)/devel/lib/semantic_places/replay_report --bag $(abspath $(BAG)) --out $(abspath $(OUT)) \
 	  $(if $(MODEL),--model $(abspath $(MODEL))) $(if $(MAP),--map $(abspath $(MAP)))
 
-# make soak [SOAK_MINUTES=10]: the whole system on a generated run played at 10x for SOAK_MINUTES (issue 10, item 4;
-# docs/reliability.md); memory curve and summary in .ws/soak/. `make test` runs a 75 s version (soak.test).
+# make soak [SOAK_MINUTES=10] [SOAK_LOOP=1]: the whole system on a generated run played at 10x for SOAK_MINUTES
+# (SOAK_LOOP=1: a 60 s bag looped); issue 10, item 4, docs/reliability.md. Memory curve and summary in .ws/soak/.
+# `make test` runs short versions (soak.test, soak_loop.test).
 .PHONY: soak
 SOAK_MINUTES ?= 10
+SOAK_LOOP ?=
 soak: build
 	mkdir -p $(WS)/ros_home/log $(WS)/soak
 	$(SETUP) && $(TEST_ENV) rostest semantic_places soak.test duration:=$$(( $(SOAK_MINUTES) * 60 )) \
+	  $(if $(SOAK_LOOP),loop:=true) \
 	  time_limit:=$$(( $(SOAK_MINUTES) * 120 + 600 )) csv_out:=$(WS)/soak/memory.csv summary_out:=$(WS)/soak/summary.json
 	@cat $(WS)/soak/summary.json

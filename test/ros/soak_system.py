@@ -20,6 +20,7 @@ fusion and classifier still answering (outputs in the last part of the run, serv
 import json
 import os
 import shutil
+import signal
 import statistics
 import subprocess
 import tempfile
@@ -75,6 +76,11 @@ class Soak(unittest.TestCase):
     def setUpClass(cls):
         cls.pkg = rospkg.RosPack().get_path('semantic_places')
         cls.duration = float(rospy.get_param('~duration', 75.0))  # wall seconds of playback
+        # Loop mode: a ~loop_bag_seconds bag played with `rosbag play -l` for ~duration (needs the nodelets' reset on
+        # time going backwards); otherwise one bag of duration x rate seconds played once.
+        cls.loop = bool(rospy.get_param('~loop', False))
+        cls.loop_bag_seconds = float(rospy.get_param('~loop_bag_seconds', 60.0))
+        cls.max_filtered_diff = float(rospy.get_param('~max_filtered_diff', 0.05))
         cls.rate = float(rospy.get_param('~rate', 10.0))
         cls.seed = int(rospy.get_param('~seed', 20))
         cls.world_seed = int(rospy.get_param('~world_seed', 1))  # the world of test/data/sim_world
@@ -90,7 +96,13 @@ class Soak(unittest.TestCase):
         cls.bag = os.path.join(cls.tmp, 'soak.bag')
         cls.lock = threading.Lock()
         cls.scans = 0
-        cls.places = {}  # stamp key -> raw label name
+        cls.places = 0  # /place messages received
+        cls.stamps_seen = set()
+        cls.differ = []  # stamps whose raw label differs from the offline one
+        cls.unknown = []  # stamps that are no scan of the bag
+        cls.loop_index = 0  # bag loops seen on /place (a stamp going backwards starts the next)
+        cls.last_place_stamp = None
+        cls.filtered = []  # per loop: stamp key -> filtered label
         cls.place_wall = []
         cls.pose_wall = []
         cls.pose_lag = []  # bag seconds between the newest scan seen and each amcl_pose (the localizer's backlog)
@@ -110,7 +122,7 @@ class Soak(unittest.TestCase):
 
     @classmethod
     def soak(cls):
-        bag_seconds = cls.duration * cls.rate
+        bag_seconds = cls.loop_bag_seconds if cls.loop else cls.duration * cls.rate
         t0 = time.time()
         world = os.path.join(cls.tmp, 'world')
         cls.tool('generate_world', '--seed', str(cls.world_seed), '--out', world)
@@ -163,8 +175,8 @@ class Soak(unittest.TestCase):
             init.publish(msg)
         time.sleep(2.0)  # subscriptions connected
 
-        play = subprocess.Popen(['rosbag', 'play', '--clock', '-q', '-r', str(cls.rate), cls.bag],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        play = subprocess.Popen(['rosbag', 'play', '--clock', '-q', '-r', str(cls.rate)] + (['-l'] if cls.loop else [])
+                                + [cls.bag], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         cls.play_start = time.time()
         next_sample = cls.play_start
         while play.poll() is None:
@@ -175,6 +187,9 @@ class Soak(unittest.TestCase):
                     break  # the manager died: checked below
                 cls.samples.append((now - cls.play_start, rss))
                 next_sample += cls.sample_period
+            if cls.loop and now - cls.play_start >= cls.duration:
+                play.send_signal(signal.SIGINT)
+                break
             if now - cls.play_start > cls.duration * 1.5 + 60.0:
                 play.kill()
                 break
@@ -191,14 +206,27 @@ class Soak(unittest.TestCase):
     def on_scan(cls, msg):
         with cls.lock:
             cls.scans += 1
-            cls.last_scan_stamp = max(cls.last_scan_stamp, msg.header.stamp.to_sec())
+            cls.last_scan_stamp = msg.header.stamp.to_sec()  # the newest (loop mode: restarts each loop)
 
     @classmethod
     def on_place(cls, msg):
-        name = msg.class_names[msg.raw_label] if 0 <= msg.raw_label < len(msg.class_names) else None
+        def label(i):
+            return msg.class_names[i] if 0 <= i < len(msg.class_names) else None
+        key = stamp_key(msg.header.stamp)
         with cls.lock:
-            cls.places[stamp_key(msg.header.stamp)] = name
+            cls.places += 1
             cls.place_wall.append(time.time())
+            if cls.last_place_stamp is not None and key < cls.last_place_stamp:
+                cls.loop_index += 1
+            cls.last_place_stamp = key
+            while len(cls.filtered) <= cls.loop_index:
+                cls.filtered.append({})
+            cls.filtered[cls.loop_index][key] = label(msg.filtered_label)
+            cls.stamps_seen.add(key)
+            if key not in cls.offline:
+                cls.unknown.append(key)
+            elif cls.offline[key] != label(msg.raw_label):
+                cls.differ.append(key)
 
     @classmethod
     def on_pose(cls, msg):
@@ -225,23 +253,33 @@ class Soak(unittest.TestCase):
         return warm, last, peak, (last - warm) / float(warm)
 
     @classmethod
-    def mismatches(cls):
-        with cls.lock:
-            places = dict(cls.places)
-        missing = [k for k in places if k not in cls.offline]
-        differ = [k for k in places if k in cls.offline and cls.offline[k] != places[k]]
-        return places, missing, differ
+    def drop_fraction(cls):
+        """Scans without a /place: of the bag's scans (played once), or of the scans seen on /scan (loop mode)."""
+        scans = cls.scans if cls.loop else cls.bag_scans
+        return 1.0 - cls.places / float(scans) if scans else 1.0
+
+    @classmethod
+    def filtered_differences(cls):
+        """Per later complete loop: fraction of its stamps whose HMM-filtered label differs from loop 1's."""
+        if len(cls.filtered) < 3:  # loop 0 (first), 1.., the last one is cut short
+            return []
+        first = cls.filtered[0]
+        out = []
+        for loop in cls.filtered[1:-1]:
+            common = [k for k in loop if k in first]
+            out.append(sum(1 for k in common if loop[k] != first[k]) / float(max(len(common), 1)))
+        return out
 
     @classmethod
     def write_outputs(cls):
         mem = cls.memory()
-        places, missing, differ = cls.mismatches()
         summary = {
-            'bag_seconds': cls.duration * cls.rate, 'rate': cls.rate,
+            'bag_seconds': cls.loop_bag_seconds if cls.loop else cls.duration * cls.rate, 'rate': cls.rate,
+            'loop': cls.loop, 'loops_seen': cls.loop_index + 1,
             'wall_seconds': round(cls.play_end - cls.play_start, 1), 'bag_scans': cls.bag_scans,
-            'scans_seen': cls.scans, 'places': len(places),
-            'drop_fraction': round(1.0 - len(places) / float(cls.bag_scans), 4) if cls.bag_scans else None,
-            'label_mismatches': len(differ), 'unknown_stamps': len(missing),
+            'scans_seen': cls.scans, 'places': cls.places, 'drop_fraction': round(cls.drop_fraction(), 4),
+            'label_mismatches': len(cls.differ), 'unknown_stamps': len(cls.unknown),
+            'filtered_diff_per_loop': [round(d, 4) for d in cls.filtered_differences()],
             'rss_kib': {'start': cls.rss_start, 'first_sample': cls.samples[0][1] if cls.samples else None,
                         'warm': mem[0] if mem else None, 'last': mem[1] if mem else None,
                         'max_after_warmup': mem[2] if mem else None,
@@ -289,17 +327,22 @@ class Soak(unittest.TestCase):
                         (100 * mem[3], mem[0], mem[1], mem[2]))
 
     def test_drops_within_policy(self):
-        places = len(self.mismatches()[0])
         self.assertGreater(self.bag_scans, 0)
-        drop = 1.0 - places / float(self.bag_scans)
-        self.assertLess(drop, self.max_drop, '%d of %d scans got no /place (%.1f %%)' %
-                        (self.bag_scans - places, self.bag_scans, 100 * drop))
+        drop = self.drop_fraction()
+        self.assertLess(drop, self.max_drop, '%d /place for %d scans (%.1f %% dropped)' %
+                        (self.places, self.scans if self.loop else self.bag_scans, 100 * drop))
 
     def test_labels_unchanged(self):
-        places, missing, differ = self.mismatches()
-        self.assertEqual(missing, [], '%d /place stamps are not scans of the bag' % len(missing))
-        self.assertEqual(len(differ), 0, '%d of %d labels differ from offline evaluate (first stamps %s)' %
-                         (len(differ), len(places), sorted(differ)[:5]))
+        self.assertEqual(self.unknown, [], '%d /place stamps are not scans of the bag' % len(self.unknown))
+        self.assertEqual(len(self.differ), 0, '%d of %d raw labels differ from offline evaluate (first stamps %s)' %
+                         (len(self.differ), self.places, sorted(self.differ)[:5]))
+        if self.loop:
+            # Every loop of the bag gives the same raw labels (above); the HMM-filtered ones may differ on a few
+            # scans after each reset (the first odom tf of a loop, docs/reliability.md).
+            self.assertGreaterEqual(self.loop_index, 2, 'fewer than 3 loops seen')
+            for i, d in enumerate(self.filtered_differences()):
+                self.assertLessEqual(d, self.max_filtered_diff, 'loop %d: %.1f %% of the filtered labels differ '
+                                     'from loop 1' % (i + 2, 100 * d))
 
     def test_every_part_still_answering(self):
         # Outputs in the last quarter of the playback, and the services answer. /labels is published only when a

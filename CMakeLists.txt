@@ -53,6 +53,7 @@ add_message_files(FILES
 #   [doors messages]
 # Messages of the semantic fusion (issue 8): add_message_files / add_service_files here.
 #   [fusion messages]
+add_message_files(FILES SemanticGrid.msg)
 add_service_files(FILES GetPlace.srv LoadMap.srv SaveMap.srv)
 # Services of the localizer (issue 5), if any.
 #   [localization messages]
@@ -554,6 +555,27 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/semantic_map_rviz.test DEPENDENCIES ${PROJECT_NAME}_fusion_nodelets world_map_publisher)
 endif()
 # -- end of fusion engine and nodelet
+# -- the fused map as the localizer's semantic grid (issue 8, item 5)
+# ROS-free conversion SemanticGrid content -> per-cell class distributions (fused_semantic_grid.h), no MRPT.
+add_library(${PROJECT_NAME}_fused_grid SHARED src/core/fused_semantic_grid.cpp)
+target_include_directories(${PROJECT_NAME}_fused_grid PUBLIC include)
+set_target_properties(${PROJECT_NAME}_fused_grid PROPERTIES LINK_FLAGS "-Wl,--no-undefined")
+# The localizer's ~semantic_source fusion uses it (plain signature, as the localization block's call).
+target_link_libraries(${PROJECT_NAME}_localization_nodelets ${PROJECT_NAME}_fused_grid)
+install(TARGETS ${PROJECT_NAME}_fused_grid
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_fused_semantic_grid test/unit/test_fused_semantic_grid.cpp)
+  target_link_libraries(test_fused_semantic_grid ${PROJECT_NAME}_fused_grid ${PROJECT_NAME}_localization
+    GTest::gtest_main)
+  # Fusion + localizer (~semantic_source fusion) on the shipped bag: the fused grid is applied, tracking holds.
+  add_rostest(test/rostest/fused_localization.test DEPENDENCIES ${PROJECT_NAME}_fusion_nodelets
+    ${PROJECT_NAME}_localization_nodelets test_localization)
+endif()
+# -- end of the fused map for the localizer
 # [fusion end]
 
 # [system begin]

@@ -22,6 +22,9 @@
   <arg name="classifier" default="true"/>
   <arg name="localization" default="true"/>
   <arg name="localization_mode" default="semantic_laser"/>
+  <!-- The localizer's semantic grid: `map` (the labelled map's labels) or `fusion` (the fused rooms of the semantic
+       map on /semantic_grid, unknown rooms uniform; needs fusion:=true). -->
+  <arg name="semantic_source" default="map"/>
   <!-- Initial pose of the localizer (map frame, m, rad) and its variances; or call /global_localization. -->
   <arg name="initial_pose_x" default="0.0"/>
   <arg name="initial_pose_y" default="0.0"/>
@@ -64,6 +67,8 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="start_manager" value="false"/>
   </include>
+
+  <param if="$(arg localization)" name="semantic_localization/semantic_source" value="$(arg semantic_source)"/>
 
   <include if="$(arg doors)" file="$(find semantic_places)/launch/door_detection.launch">
     <arg name="points" value="$(arg points)"/>

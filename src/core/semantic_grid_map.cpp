@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/observation_place_class.h"
@@ -230,6 +231,38 @@ void CSemanticGridMap2D::setCellDistribution(int cx, int cy, const std::vector<d
   for (double w : distribution)
     distributions_.push_back(((std::isfinite(w) && w > 0.0) ? w : 0.0) / sum);
   classes_[i] = SEMANTIC_CELL_UNLABELLED;
+}
+
+bool CSemanticGridMap2D::setDistributions(const std::vector<int32_t>& cell_distribution,
+                                          const std::vector<double>& distributions)
+{
+  const std::size_t n = static_cast<std::size_t>(size_x_) * static_cast<std::size_t>(size_y_);
+  if (cell_distribution.size() != n || num_classes_ == 0 || distributions.size() % num_classes_ != 0)
+    return false;
+  const std::size_t rows = distributions.size() / num_classes_;
+  for (int32_t d : cell_distribution)
+    if (d >= 0 && static_cast<std::size_t>(d) >= rows)
+      return false;
+  std::vector<double> normalised(distributions.size());
+  for (std::size_t r = 0; r < rows; ++r)
+  {
+    double sum = 0.0;
+    for (std::size_t c = 0; c < num_classes_; ++c)
+    {
+      const double w = distributions[r * num_classes_ + c];
+      sum += (std::isfinite(w) && w > 0.0) ? w : 0.0;
+    }
+    for (std::size_t c = 0; c < num_classes_; ++c)
+    {
+      const double w = distributions[r * num_classes_ + c];
+      normalised[r * num_classes_ + c] =
+          sum > 0.0 ? ((std::isfinite(w) && w > 0.0) ? w : 0.0) / sum : 1.0 / static_cast<double>(num_classes_);
+    }
+  }
+  classes_.assign(n, SEMANTIC_CELL_UNLABELLED);
+  distribution_index_ = cell_distribution;
+  distributions_ = std::move(normalised);
+  return true;
 }
 
 float CSemanticGridMap2D::cellFree(int cx, int cy) const

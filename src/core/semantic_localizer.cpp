@@ -652,4 +652,39 @@ const PlaceObservationModel& SemanticLocalizer::observationModel() const
   return impl_->model;
 }
 
+bool SemanticLocalizer::semanticGridGeometry(int* width, int* height, double* resolution, double* origin_x,
+                                             double* origin_y) const
+{
+  if (!impl_->initialized || !impl_->semantic)
+    return false;
+  const CSemanticGridMap2D& g = *impl_->semantic;
+  *width = g.sizeX();
+  *height = g.sizeY();
+  *resolution = g.resolution();
+  *origin_x = g.xMin();
+  *origin_y = g.yMin();
+  return true;
+}
+
+bool SemanticLocalizer::setSemanticDistributions(const std::vector<int32_t>& cell_distribution,
+                                                 const std::vector<double>& distributions, std::string* error)
+{
+  if (!impl_->initialized || !impl_->semantic)
+  {
+    if (error)
+      *error = "the localizer is not initialised";
+    return false;
+  }
+  if (!impl_->semantic->setDistributions(cell_distribution, distributions))
+  {
+    if (error)
+      *error = "semantic layer: " + std::to_string(cell_distribution.size()) + " cells for a grid of " +
+               std::to_string(impl_->semantic->sizeX()) + " x " + std::to_string(impl_->semantic->sizeY()) +
+               ", or a distribution row out of range / not a multiple of " +
+               std::to_string(impl_->semantic->numClasses()) + " values";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace semantic_places

@@ -3,7 +3,8 @@
 // `doors` (semantic_places/DoorDetections: closed for the segmentation) and `place`
 // (semantic_places/PlaceClassification), with tf to the map frame; publishes latched per-class layers
 // `layers/<class>/{belief,plausibility,uncertainty}` (nav_msgs/OccupancyGrid, partial updates on `<topic>_updates`),
-// `labels` (visualization_msgs/MarkerArray) and `segmentation`; services ~get_place, ~save_map, ~load_map.
+// `labels` (visualization_msgs/MarkerArray), `segmentation` and `semantic_grid` (semantic_places/SemanticGrid: per
+// room the full-frame BetP, for the localizer's ~semantic_source fusion); services ~get_place, ~save_map, ~load_map.
 // Thin glue over core/semantic_map.h and core/room_segmentation.h.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
@@ -19,6 +20,7 @@
 #include <semantic_places/PlaceClassification.h>
 #include <semantic_places/SaveMap.h>
 #include <semantic_places/SemanticFusionConfig.h>
+#include <semantic_places/SemanticGrid.h>
 #include <semantic_places/core/room_segmentation.h>
 #include <semantic_places/core/semantic_map.h>
 #include <std_msgs/ColorRGBA.h>
@@ -111,6 +113,8 @@ private:
   void publishFull();
   void publishUpdate(const DirtyRect& rect);
   void publishSegmentation();
+  /// The latched `semantic_grid`: rooms of the current segmentation and their full-frame BetP (issue 8, item 5).
+  void publishSemanticGrid();
   void publishLabels();
   bool lookup(const std::string& frame, const ros::Time& stamp, geometry_msgs::TransformStamped* t);
 
@@ -146,7 +150,9 @@ private:
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber map_sub_, objects_sub_, doors_sub_, place_sub_;
   std::vector<std::array<ros::Publisher, 3>> layer_pubs_, update_pubs_;
-  ros::Publisher labels_pub_, segmentation_pub_;
+  ros::Publisher labels_pub_, segmentation_pub_, semantic_grid_pub_;
+  uint32_t segmentation_id_ = 0;  ///< SemanticGrid.segmentation_id: counts segmentations
+  std::size_t semantic_grids_ = 0;
   ros::ServiceServer get_place_srv_, save_srv_, load_srv_;
   ros::WallTimer timer_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
@@ -297,6 +303,7 @@ void SemanticFusionNodelet::onInit()
   }
   labels_pub_ = nh.advertise<visualization_msgs::MarkerArray>("labels", 1, true);
   segmentation_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("segmentation", 1, true);
+  semantic_grid_pub_ = nh.advertise<SemanticGrid>("semantic_grid", 1, true);
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
   get_place_srv_ = pnh.advertiseService("get_place", &SemanticFusionNodelet::getPlace, this);
@@ -495,6 +502,7 @@ void SemanticFusionNodelet::segment()
   segmentation_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   last_segmentation_ = ros::WallTime::now();
   resegment_pending_ = false;
+  ++segmentation_id_;
   NODELET_INFO("map %d x %d segmented into %zu rooms (%zu corridors, %zu doors) in %.0f ms", grid_.free.cols,
                grid_.free.rows, map_->rooms().size(), corridors.size(), doors_.size(), segmentation_ms_);
   publishFull();
@@ -694,7 +702,52 @@ void SemanticFusionNodelet::publishFull()
       full_dirty_[k][static_cast<std::size_t>(kind)] = false;
     }
   }
+  publishSemanticGrid();
   last_full_ = ros::WallTime::now();
+}
+
+void SemanticFusionNodelet::publishSemanticGrid()
+{
+  auto g = boost::make_shared<SemanticGrid>();
+  g->header.stamp = ros::Time::now();
+  g->header.frame_id = map_frame_;
+  g->resolution = grid_msg_->info.resolution;
+  g->width = grid_msg_->info.width;
+  g->height = grid_msg_->info.height;
+  g->origin_x = grid_msg_->info.origin.position.x;
+  g->origin_y = grid_msg_->info.origin.position.y;
+  g->classes = map_->classes();
+  g->segmentation_id = segmentation_id_;
+  g->room_ids.assign(static_cast<std::size_t>(g->width) * g->height, 0);
+  const std::size_t k = g->classes.size();
+  uint16_t row = 0;
+  for (const auto& [id, room] : map_->rooms())
+  {
+    if (row == UINT16_MAX)
+    {
+      NODELET_WARN_THROTTLE(60.0, "semantic_grid: more than %u rooms, the rest are left out", UINT16_MAX - 1u);
+      break;
+    }
+    ++row;
+    // Full-frame BetP of the room's per-class states (FrameMass::fromBinary(), the decision `full_frame`).
+    const std::vector<double> betp = room.total.empty() ? std::vector<double>(k, 1.0 / static_cast<double>(k))
+                                                        : FrameMass::fromBinary(room.total).pignistic();
+    for (std::size_t c = 0; c < k; ++c)
+    {
+      g->probabilities.push_back(c < betp.size() ? static_cast<float>(betp[c]) : 0.0f);
+    }
+    g->observed.push_back(room.observed() ? 1 : 0);
+    for (const cv::Rect& r : map_->roomRects(id))
+    {
+      for (int j = r.y; j < r.y + r.height; ++j)
+      {
+        std::fill(g->room_ids.begin() + static_cast<std::ptrdiff_t>(j) * g->width + r.x,
+                  g->room_ids.begin() + static_cast<std::ptrdiff_t>(j) * g->width + r.x + r.width, row);
+      }
+    }
+  }
+  semantic_grid_pub_.publish(g);
+  ++semantic_grids_;
 }
 
 void SemanticFusionNodelet::publishSegmentation()
@@ -938,6 +991,7 @@ void SemanticFusionNodelet::diagnostics(diagnostic_updater::DiagnosticStatusWrap
   stat.add("place samples", c.place_samples);
   stat.add("bad input / missing tf", bad_input_);
   stat.add("segmentation time (ms)", segmentation_ms_);
+  stat.add("semantic grids published", semantic_grids_);
   stat.add("objects update mean (ms)", update_count_ > 0 ? update_ms_sum_ / update_count_ : 0.0);
   stat.add("objects update max (ms)", update_ms_max_);
 }

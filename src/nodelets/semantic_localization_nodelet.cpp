@@ -4,7 +4,8 @@
 // labelled map YAML in ~map_file, then published on `map`, latched) in; `amcl_pose` (latched, always),
 // `particlecloud`, tf global_frame_id -> odom_frame_id (REP 105) and the services `global_localization` and
 // `request_nomotion_update` out. The filter steps on scans (update_min_d / update_min_a of odometry, as amcl);
-// each step fuses the newest place classification not older than ~place_max_age.
+// each step fuses the newest place classification not older than ~place_max_age. With ~semantic_source fusion the
+// semantic grid comes from the fusion's `semantic_grid` (semantic_places/SemanticGrid) instead of the map's labels.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/PoseArray.h>
@@ -15,8 +16,10 @@
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <semantic_places/PlaceClassification.h>
+#include <semantic_places/SemanticGrid.h>
 #include <semantic_places/SemanticLocalizationConfig.h>
 #include <semantic_places/core/class_map.h>
+#include <semantic_places/core/fused_semantic_grid.h>
 #include <semantic_places/core/labelled_map.h>
 #include <semantic_places/core/place_model.h>
 #include <semantic_places/core/pose_clusters.h>
@@ -135,6 +138,20 @@ private:
   /// Sends map -> odom stamped stamp + ~transform_tolerance (when ~tf_broadcast and known).
   void sendMapToOdom(const ros::Time& stamp);
   void localizationDiagnostic(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  /// ~semantic_source fusion (issue 8): the fused rooms become the semantic grid; the particles are kept.
+  void semanticGridCb(const semantic_places::SemanticGrid::ConstPtr& msg);
+  /// Applies fused_grid_ (or, before the first one, a uniform grid) to the filter; with mutex_ held. False with a
+  /// reason in *error.
+  bool applyFusedGrid(std::string* error);
+  bool semantic_from_fusion_ = false;  ///< ~semantic_source: map (false) or fusion (true)
+  std::shared_ptr<FusedRoomGrid> fused_grid_;
+  ros::Subscriber semantic_grid_sub_;
+  ros::Publisher semantic_grid_pub_;  ///< ~semantic_grid: the applied grid's most probable class per cell (debug)
+  std::size_t fused_grids_applied_ = 0;
+  std::size_t fused_grids_refused_ = 0;
+  std::size_t fused_rooms_ = 0;  ///< observed rooms of the last applied grid
+  std::size_t fused_cells_ = 0;  ///< cells with a fused distribution in the last applied grid
 
   std::mutex mutex_;  ///< the filter and its state: services and callbacks could run on different threads
   SemanticLocalizer localizer_;
@@ -281,7 +298,8 @@ void SemanticLocalizationNodelet::onInit()
   }
   else
   {
-    if (config_.mode == LocalizationMode::SEMANTIC || config_.mode == LocalizationMode::SEMANTIC_LASER)
+    if (!semantic_from_fusion_ &&
+        (config_.mode == LocalizationMode::SEMANTIC || config_.mode == LocalizationMode::SEMANTIC_LASER))
     {
       NODELET_FATAL(
           "parameter ~mode '%s' needs the place classes of a labelled map: set ~map_file (a map_server YAML with a "
@@ -311,6 +329,11 @@ void SemanticLocalizationNodelet::onInit()
                               msg->header.frame_id.c_str(), odom_frame_.c_str(), scans_dropped_);
       });
   place_sub_ = nh.subscribe("place", 10, &SemanticLocalizationNodelet::placeCb, this);
+  if (semantic_from_fusion_)
+  {
+    semantic_grid_sub_ = nh.subscribe("semantic_grid", 1, &SemanticLocalizationNodelet::semanticGridCb, this);
+    semantic_grid_pub_ = pnh.advertise<nav_msgs::OccupancyGrid>("semantic_grid", 1, true);
+  }
   initial_pose_sub_ = nh.subscribe("initialpose", 2, &SemanticLocalizationNodelet::initialPoseCb, this);
   global_srv_ = nh.advertiseService("global_localization", &SemanticLocalizationNodelet::globalLocalizationCb, this);
   nomotion_srv_ = nh.advertiseService("request_nomotion_update", &SemanticLocalizationNodelet::nomotionUpdateCb, this);
@@ -502,6 +525,14 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
     return fatal("place_max_age", "must be a finite time > 0 s, got " + std::to_string(place_max_age_));
   }
 
+  std::string semantic_source;
+  pnh.param<std::string>("semantic_source", semantic_source, "map");
+  if (semantic_source != "map" && semantic_source != "fusion")
+  {
+    return fatal("semantic_source", "'" + semantic_source + "' is not one of map, fusion");
+  }
+  semantic_from_fusion_ = semantic_source == "fusion";
+
   std::string class_map;
   pnh.param<std::string>("class_map", class_map, "");
   ClassMap parsed;
@@ -562,7 +593,7 @@ bool SemanticLocalizationNodelet::startFilter(const Map& map, std::string* error
 {
   try
   {
-    if (!localizer_.init(map, observation_model_, config_, error, class_map_))
+    if (!localizer_.init(map, observation_model_, config_, error, class_map_) || !applyFusedGrid(error))
     {
       return false;
     }
@@ -575,7 +606,7 @@ bool SemanticLocalizationNodelet::startFilter(const Map& map, std::string* error
   }
   auto kept = std::make_shared<const Map>(map);
   reinit_ = [this, kept](std::string* why)
-  { return localizer_.init(*kept, observation_model_, config_, why, class_map_); };
+  { return localizer_.init(*kept, observation_model_, config_, why, class_map_) && applyFusedGrid(why); };
   filter_ready_ = true;
   force_update_ = true;
   have_map_to_odom_ = false;
@@ -1083,11 +1114,122 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   stat.add("place messages refused (total)", places_refused_);
   stat.add("initial poses refused (total)", initial_poses_refused_);
   stat.add("filter failures (total)", filter_errors_);
+  stat.add("semantic source", semantic_from_fusion_ ? "fusion" : "map");
+  if (semantic_from_fusion_)
+  {
+    stat.add("fused grids applied (total)", fused_grids_applied_);
+    stat.add("fused grids refused (total)", fused_grids_refused_);
+    stat.add("fused rooms in use", fused_rooms_);
+    stat.add("fused cells in use", fused_cells_);
+  }
   window_steps_ = 0;
   window_sum_ms_ = 0.0;
   window_max_ms_ = 0.0;
   window_total_ms_ = 0.0;
   window_total_max_ms_ = 0.0;
+}
+
+void SemanticLocalizationNodelet::semanticGridCb(const semantic_places::SemanticGrid::ConstPtr& msg)
+{
+  auto grid = std::make_shared<FusedRoomGrid>();
+  grid->resolution = msg->resolution;
+  grid->width = static_cast<int>(msg->width);
+  grid->height = static_cast<int>(msg->height);
+  grid->origin_x = msg->origin_x;
+  grid->origin_y = msg->origin_y;
+  grid->classes = msg->classes;
+  grid->room_ids = msg->room_ids;
+  grid->probabilities = msg->probabilities;
+  grid->observed = msg->observed;
+  std::string error;
+  if (!grid->validate(&error))
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++fused_grids_refused_;
+    NODELET_WARN_THROTTLE(10.0, "semantic_grid refused (%zu so far): %s", fused_grids_refused_, error.c_str());
+    return;
+  }
+  if (msg->header.frame_id != global_frame_)
+  {
+    NODELET_WARN_THROTTLE(10.0, "semantic_grid in frame '%s', ~global_frame_id is '%s': using it as '%s'",
+                          msg->header.frame_id.c_str(), global_frame_.c_str(), global_frame_.c_str());
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::shared_ptr<FusedRoomGrid> previous = fused_grid_;
+  fused_grid_ = grid;
+  if (!filter_ready_)
+  {
+    return;  // applied when the filter starts on a map
+  }
+  if (!applyFusedGrid(&error))
+  {
+    ++fused_grids_refused_;
+    fused_grid_ = previous;
+    NODELET_WARN_THROTTLE(10.0, "semantic_grid not applied (%zu so far): %s", fused_grids_refused_, error.c_str());
+  }
+}
+
+bool SemanticLocalizationNodelet::applyFusedGrid(std::string* error)
+{
+  if (!semantic_from_fusion_)
+  {
+    return true;
+  }
+  GridGeometry target;
+  if (!localizer_.semanticGridGeometry(&target.width, &target.height, &target.resolution, &target.origin_x,
+                                       &target.origin_y))
+  {
+    *error = "the filter has no map";
+    return false;
+  }
+  SemanticLayer layer;
+  if (fused_grid_ == nullptr)
+  {
+    layer.cell_distribution.assign(static_cast<std::size_t>(target.width) * static_cast<std::size_t>(target.height),
+                                   -1);  // nothing fused yet: uniform everywhere
+  }
+  else if (!fusedToSemanticLayer(*fused_grid_, target, observation_model_.classes, class_map_, &layer, error))
+  {
+    return false;
+  }
+  if (!localizer_.setSemanticDistributions(layer.cell_distribution, layer.distributions, error))
+  {
+    return false;
+  }
+  if (fused_grid_ != nullptr)
+  {
+    ++fused_grids_applied_;
+  }
+  fused_rooms_ = layer.rooms_applied;
+  fused_cells_ = layer.labelled_cells;
+  if (fused_grid_ != nullptr && semantic_grid_pub_)
+  {
+    // Debug view: the model class index of the largest w(c) per cell, -1 where uniform (unlabelled).
+    auto view = boost::make_shared<nav_msgs::OccupancyGrid>();
+    view->header.stamp = ros::Time::now();
+    view->header.frame_id = global_frame_;
+    view->info.resolution = static_cast<float>(target.resolution);
+    view->info.width = static_cast<uint32_t>(target.width);
+    view->info.height = static_cast<uint32_t>(target.height);
+    view->info.origin.position.x = target.origin_x;
+    view->info.origin.position.y = target.origin_y;
+    view->info.origin.orientation.w = 1.0;
+    const std::size_t k = observation_model_.classes.size();
+    std::vector<int8_t> best(layer.distributions.size() / std::max<std::size_t>(k, 1), -1);
+    for (std::size_t r = 0; r < best.size(); ++r)
+    {
+      const auto row = layer.distributions.begin() + static_cast<std::ptrdiff_t>(r * k);
+      best[r] = static_cast<int8_t>(std::max_element(row, row + static_cast<std::ptrdiff_t>(k)) - row);
+    }
+    view->data.resize(layer.cell_distribution.size());
+    for (std::size_t i = 0; i < layer.cell_distribution.size(); ++i)
+    {
+      const int32_t d = layer.cell_distribution[i];
+      view->data[i] = d < 0 ? int8_t{-1} : best[static_cast<std::size_t>(d)];
+    }
+    semantic_grid_pub_.publish(view);
+  }
+  return true;
 }
 
 }  // namespace semantic_places

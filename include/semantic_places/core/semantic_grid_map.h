@@ -106,6 +106,13 @@ public:
   void setCellClass(int cx, int cy, uint8_t class_index);
   /// Gives a cell a class distribution (K values, normalised here) instead of a single class.
   void setCellDistribution(int cx, int cy, const std::vector<double>& distribution);
+  /**
+   * Replaces every cell's class by a distribution (issue 8, the fused map): cell_distribution (size_x * size_y, y
+   * up) holds -1 (unlabelled: uniform) or a row of distributions (K values per row, each normalised here; a row
+   * summing to 0 is uniform). The single-class cells are cleared. False (grid unchanged) on a size mismatch or a
+   * row index out of range.
+   */
+  bool setDistributions(const std::vector<int32_t>& cell_distribution, const std::vector<double>& distributions);
   /// P(free) used by the prior at cell (cx, cy) (1 until set).
   float cellFree(int cx, int cy) const;
   void setCellFree(int cx, int cy, float p_free);

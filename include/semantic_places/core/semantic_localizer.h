@@ -206,6 +206,16 @@ public:
   const SemanticLocalizerConfig& config() const;
   const PlaceObservationModel& observationModel() const;
 
+  /// The semantic grid's cells and geometry (issue 8: for fusedToSemanticLayer()); false before init().
+  bool semanticGridGeometry(int* width, int* height, double* resolution, double* origin_x, double* origin_y) const;
+  /**
+   * Replaces the semantic grid's classes by distributions (CSemanticGridMap2D::setDistributions(); cell index
+   * cy * width + cx, rows of K values in the model's class order), e.g. from the fused semantic map. The particles
+   * are kept. False with a reason before init() or on a size mismatch.
+   */
+  bool setSemanticDistributions(const std::vector<int32_t>& cell_distribution, const std::vector<double>& distributions,
+                                std::string* error);
+
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -79,6 +79,7 @@ public:
       if (d.object_id >= 0 && static_cast<std::size_t>(d.object_id) < world_->objects.size())
       {
         observed.insert(world_->objects[static_cast<std::size_t>(d.object_id)].room_id);
+        seen.insert(d.object_id);
       }
       const double a = s.truth.theta + m.yaw + d.bearing;
       sp::ObjectObservation o;
@@ -98,6 +99,7 @@ public:
   }
   std::set<int> visited;   ///< world room ids (0 = corridor) the robot was in
   std::set<int> observed;  ///< world room ids of which an object was detected
+  std::set<int> seen;      ///< world object ids detected at least once
   double update_seconds = 0.0;
   std::size_t updates = 0;
 
@@ -409,7 +411,7 @@ int main(int argc, char** argv)
       const int label = st != nullptr ? st->label : -1;
       if (args.has("verbose"))
       {
-        std::cout << "  room " << room.id << " " << room.type << " -> "
+        std::cout << "  room " << room.id << " (segment " << best_seg << ") " << room.type << " -> "
                   << (label >= 0 ? masses.classes[static_cast<std::size_t>(label)] : std::string("unknown"));
         if (st != nullptr)
         {
@@ -419,6 +421,14 @@ int main(int argc, char** argv)
             std::cout << " " << masses.classes[q].substr(0, 4) << "=" << std::setprecision(2) << st->total[q].h;
           }
           std::cout << ")";
+        }
+        std::cout << "; objects in the world:";
+        for (const auto& o : world.objects)
+        {
+          if (o.room_id == room.id)
+          {
+            std::cout << " " << o.type << "@" << std::setprecision(2) << o.z << (sink.seen.count(o.id) ? "+" : "-");
+          }
         }
         std::cout << "\n";
       }

@@ -98,3 +98,17 @@ TEST_F(FusionTools, EvaluatesAShortRunOnAGeneratedWorld)
   EXPECT_EQ(j.at("unobserved_rooms").get<int>(), j.at("unvisited_vacuous").get<int>());
   EXPECT_GT(j.at("unobserved_rooms").get<int>(), 10);
 }
+
+// --verbose: every visited room with its segment, its decision and the world's objects in it, marked + (detected at
+// least once) or - (never detected): the error analysis of README "Measured (fusion)".
+TEST_F(FusionTools, VerboseListsEachVisitedRoomsObjects)
+{
+  const std::string masses = dir_ + "/ds_masses.yaml";
+  ToolResult r = runTool("learn_masses", "--seeds 1000:1001 --out " + masses);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = runTool("evaluate_fusion", "--seeds 1:1 --duration 40 --masses " + masses + " --verbose");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("  room 0 (segment "), std::string::npos) << r.output;  // the corridor is visited
+  EXPECT_NE(r.output.find("; objects in the world:"), std::string::npos) << r.output;
+  EXPECT_TRUE(r.output.find("+") != std::string::npos || r.output.find("-\n") != std::string::npos) << r.output;
+}

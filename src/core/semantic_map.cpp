@@ -95,6 +95,10 @@ bool FusionConfig::validate(std::string* error) const
   {
     return bad("min_sightings must be >= 1");
   }
+  if (!(absence_weight >= 0.0 && absence_weight <= 1.0))
+  {
+    return bad("absence_weight must be in [0, 1] (0: off)");
+  }
   if (!(wall_margin >= 0.0) || !std::isfinite(wall_margin))
   {
     return bad("wall_margin must be finite and >= 0 (m)");
@@ -175,6 +179,8 @@ void SemanticMap::resetRoom(RoomState* room) const
   room->objects.assign(m, BinaryMass::vacuous());
   room->place.assign(m, BinaryMass::vacuous());
   room->corridor.assign(m, BinaryMass::vacuous());
+  room->absence.assign(m, BinaryMass::vacuous());
+  room->fused_types.clear();
   room->total.assign(m, BinaryMass::vacuous());
   room->conflict.assign(m, 0.0);
   room->label = -1;
@@ -209,6 +215,10 @@ bool SemanticMap::setRooms(const cv::Mat& labels, const std::vector<int>& corrid
   sin_yaw_ = std::sin(origin_yaw);
   rooms_.clear();
   spans_.clear();
+  seen_ = cv::Mat::zeros(labels.rows, labels.cols, CV_8UC1);
+  room_cells_.clear();
+  seen_cells_.clear();
+  coverage_used_.clear();
   const std::size_t cells = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   layers_.assign(masses_.classes.size() * 3, std::vector<int8_t>(cells, -1));
   std::map<int, cv::Vec2d> sums;
@@ -255,6 +265,7 @@ bool SemanticMap::setRooms(const cv::Mat& labels, const std::vector<int>& corrid
     const double gy = sums[r.first][1] / counts[r.first] * resolution_;
     r.second.centroid_x = origin_x_ + cos_yaw_ * gx - sin_yaw_ * gy;
     r.second.centroid_y = origin_y_ + sin_yaw_ * gx + cos_yaw_ * gy;
+    room_cells_[r.first] = counts[r.first];
   }
   refuseAll();
   return true;
@@ -351,6 +362,10 @@ void SemanticMap::fuseLandmark(Landmark* lm)
   }
   ++room.instances;
   ++counters_.fused;
+  if (std::find(room.fused_types.begin(), room.fused_types.end(), lm->type) == room.fused_types.end())
+  {
+    room.fused_types.push_back(lm->type);
+  }
 }
 
 bool SemanticMap::accumulatePlace(const PlaceSample& s, int* room_id)
@@ -408,12 +423,35 @@ void SemanticMap::updateRoom(RoomState* room)
       }
     }
   }
+  // Absence of objects (our addition): (0, w q m_h(i, k), 1 - w q m_h(i, k)) per absent type i, Eq. 5-9 over i.
+  room->absence.assign(m, BinaryMass::vacuous());
+  const double wq = config_.absence_weight * room->coverage;
+  if (wq > 0.0 && room->observed())
+  {
+    for (const auto& [type, om] : masses_.objects)
+    {
+      if (std::find(room->fused_types.begin(), room->fused_types.end(), type) != room->fused_types.end())
+      {
+        continue;
+      }
+      for (std::size_t k = 0; k < m; ++k)
+      {
+        const double x = wq * om.per_class[k].h;
+        if (x > 0.0)
+        {
+          room->absence[k] = combine(config_.rule, room->absence[k], BinaryMass{0.0, x, 1.0 - x}, nullptr);
+        }
+      }
+    }
+  }
+  coverage_used_[room->id] = room->coverage;
   for (std::size_t k = 0; k < m; ++k)
   {
-    double k1 = 0.0, k2 = 0.0;
+    double k1 = 0.0, k2 = 0.0, k3 = 0.0;
     const BinaryMass a = combine(config_.rule, room->objects[k], room->place[k], &k1);
-    room->total[k] = combine(config_.rule, a, room->corridor[k], &k2);
-    room->conflict[k] = std::max(room->conflict[k], std::max(k1, k2));
+    const BinaryMass b = combine(config_.rule, a, room->corridor[k], &k2);
+    room->total[k] = combine(config_.rule, b, room->absence[k], &k3);
+    room->conflict[k] = std::max(room->conflict[k], std::max(k1, std::max(k2, k3)));
   }
   // Decision.
   room->label = -1;
@@ -542,6 +580,59 @@ DirtyRect SemanticMap::addObject(const ObjectObservation& o)
     return DirtyRect();
   }
   RoomState& room = rooms_.at(lm->room);
+  updateRoom(&room);
+  return paintRoom(room);
+}
+
+DirtyRect SemanticMap::addCameraView(double x, double y, double yaw, double hfov, double min_range, double max_range)
+{
+  if (width_ == 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !(hfov > 0.0) ||
+      !(max_range > min_range) || !std::isfinite(max_range))
+  {
+    return DirtyRect();
+  }
+  const int id = roomAt(x, y);
+  if (id <= 0)
+  {
+    return DirtyRect();
+  }
+  // Rays every half cell of arc at max_range, marching half a cell at a time until the room ends.
+  const double step = 0.5 * resolution_;
+  const int rays = std::max(2, static_cast<int>(std::ceil(hfov * max_range / step)) + 1);
+  std::size_t& seen = seen_cells_[id];
+  for (int i = 0; i < rays; ++i)
+  {
+    const double a = yaw - 0.5 * hfov + hfov * i / (rays - 1);
+    const double ca = std::cos(a), sa = std::sin(a);
+    for (double d = 0.0; d <= max_range; d += step)
+    {
+      const double px = x + d * ca, py = y + d * sa;
+      const double dx = px - origin_x_, dy = py - origin_y_;
+      const double c = std::floor((cos_yaw_ * dx + sin_yaw_ * dy) / resolution_);
+      const double j = std::floor((-sin_yaw_ * dx + cos_yaw_ * dy) / resolution_);
+      if (!(c >= 0.0 && c < width_ && j >= 0.0 && j < height_))
+      {
+        break;
+      }
+      const int r = height_ - 1 - static_cast<int>(j);
+      if (labels_.at<int32_t>(r, static_cast<int>(c)) != id)
+      {
+        break;  // a wall, a door or another room
+      }
+      uint8_t& s = seen_.at<uint8_t>(r, static_cast<int>(c));
+      if (d >= min_range && s == 0)
+      {
+        s = 1;
+        ++seen;
+      }
+    }
+  }
+  RoomState& room = rooms_.at(id);
+  room.coverage = static_cast<double>(seen) / static_cast<double>(std::max<std::size_t>(1, room_cells_[id]));
+  if (config_.absence_weight <= 0.0 || !room.observed() || room.coverage - coverage_used_[id] < 0.01)
+  {
+    return DirtyRect();
+  }
   updateRoom(&room);
   return paintRoom(room);
 }

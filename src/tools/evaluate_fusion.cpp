@@ -37,8 +37,8 @@ class FusionSink : public sp::RunSink
 {
 public:
   FusionSink(sp::SemanticMap* map, const sp::RunConfig& config, const sp::PlaceClassifier* classifier,
-             const sp::World* world)
-      : map_(map), config_(config), classifier_(classifier), world_(world)
+             const sp::World* world, bool views)
+      : map_(map), config_(config), classifier_(classifier), world_(world), views_(views)
   {
   }
   bool onOdometry(const sp::OdometrySample& /*sample*/, std::string* /*error*/) override
@@ -74,6 +74,11 @@ public:
     const double c = std::cos(s.truth.theta), sn = std::sin(s.truth.theta);
     const double cx = s.truth.x + c * m.x - sn * m.y;
     const double cy = s.truth.y + sn * m.x + c * m.y;
+    if (views_)
+    {
+      const auto& cc = config_.camera_config;
+      map_->addCameraView(cx, cy, s.truth.theta + m.yaw, cc.fov, cc.min_range, cc.max_range);
+    }
     for (const auto& d : s.detections)
     {
       if (d.object_id >= 0 && static_cast<std::size_t>(d.object_id) < world_->objects.size())
@@ -108,6 +113,7 @@ private:
   sp::RunConfig config_;
   const sp::PlaceClassifier* classifier_;
   const sp::World* world_;
+  bool views_;  ///< feed the camera views (coverage for --absence-weight)
 };
 
 bool parseRange(const std::string& text, long long* a, long long* b)
@@ -177,6 +183,8 @@ int main(int argc, char** argv)
   args.option("rule", "R", "dempster | yager", "dempster");
   args.option("decision", "D", "belief | pignistic | full_frame", "belief");
   args.option("min-sightings", "N", "sightings before an object instance is fused", "2");
+  args.option("absence-weight", "W", "evidence from absent objects, weighted by the room's camera coverage (0: off)",
+              "0");
   args.option("min-object-mass", "M", "object types whose largest mass is below M give no evidence (0: paper)", "0");
   args.option("model", "F", "place model: also fuse the classifier's output on the simulated scans");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
@@ -227,6 +235,10 @@ int main(int argc, char** argv)
     return bad("--duration must be > 0");
   }
   fc.min_sightings = static_cast<int>(min_sightings);
+  if (!args.getDouble("absence-weight", &fc.absence_weight) || !(fc.absence_weight >= 0.0) || fc.absence_weight > 1.0)
+  {
+    return bad("--absence-weight must be in [0, 1]");
+  }
   if (!args.getDouble("min-object-mass", &fc.min_object_mass) || !(fc.min_object_mass >= 0.0) ||
       fc.min_object_mass > 1.0)
   {
@@ -340,7 +352,7 @@ int main(int argc, char** argv)
     {
       return bad(names[wi] + ": " + error);
     }
-    FusionSink sink(&map, rc, use_model ? &classifier : nullptr, &world);
+    FusionSink sink(&map, rc, use_model ? &classifier : nullptr, &world, fc.absence_weight > 0.0);
     if (!sim.run(&sink, &error))
     {
       std::cerr << "evaluate_fusion: " << names[wi] << ": run failed: " << error << "\n";
@@ -467,6 +479,7 @@ int main(int argc, char** argv)
                    {"decision", args.get("decision")},
                    {"min_sightings", min_sightings},
                    {"min_object_mass", fc.min_object_mass},
+                   {"absence_weight", fc.absence_weight},
                    {"place_model", use_model ? args.get("model") : ""},
                    {"corridor_rules", fc.use_corridor_rules},
                    {"duration", duration}};

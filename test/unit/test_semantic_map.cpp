@@ -357,3 +357,62 @@ TEST(SemanticMap, RejectsABadConfig)
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("place_weight"), std::string::npos);
 }
+
+// Camera coverage: a 180 deg view from the middle of room 1's bottom edge, 10 m range, covers the whole 5 x 2.5 m
+// room and nothing of room 2 (rays stop at the room's end).
+TEST(SemanticMap, CameraViewsCoverTheCameraRoomOnly)
+{
+  SemanticMap m = makeMap();
+  EXPECT_NEAR(m.room(1)->coverage, 0.0, 0.0);
+  // Looking right (yaw 0) with 60 deg: part of the room.
+  m.addCameraView(0.05, 3.75, 0.0, 1.0471975511965976, 0.0, 10.0);
+  const double part = m.room(1)->coverage;
+  EXPECT_GT(part, 0.3);
+  EXPECT_LT(part, 0.9);
+  m.addCameraView(2.5, 2.55, 1.5707963267948966, 3.141592653589793, 0.0, 10.0);
+  EXPECT_GT(m.room(1)->coverage, 0.99);
+  EXPECT_LE(m.room(1)->coverage, 1.0);
+  EXPECT_NEAR(m.room(2)->coverage, 0.0, 0.0);
+  // Outside every room, or a bad view: nothing.
+  EXPECT_TRUE(m.addCameraView(1.0, 1.0, 0.0, 1.0, 0.0, 5.0).empty());
+  EXPECT_TRUE(m.addCameraView(7.0, 1.0, 0.0, 0.0, 0.0, 5.0).empty());
+  EXPECT_NEAR(m.room(2)->coverage, 0.0, 0.0);
+}
+
+// Absence evidence (absence_weight w, coverage q): the sink (kitchen m_h 0.5) was never fused into room 1, so kitchen
+// gets (0, w q 0.5, 1 - w q 0.5) = (0, 0.25 q, 1 - 0.25 q) for w = 0.5; office and corridor get nothing (the sink's
+// m_h is 0 there); the monitor, fused, gives none. Kitchen total: (0, 0.3, 0.7) (+) (0, 0.25 q, 1 - 0.25 q) =
+// (0, 1 - 0.7 (1 - 0.25 q), 0.7 (1 - 0.25 q)). The paper's variant (w = 0) ignores the coverage.
+TEST(SemanticMap, AbsentObjectsCountAgainstTheirClassesByCoverage)
+{
+  semantic_places::FusionConfig c = config();
+  c.absence_weight = 0.5;
+  SemanticMap m = makeMap(c);
+  SemanticMap paper = makeMap();
+  for (SemanticMap* map : {&m, &paper})
+  {
+    map->addCameraView(2.5, 2.55, 1.5707963267948966, 3.141592653589793, 0.0, 10.0);
+    map->addObject(seen("monitor", 2.0, 4.0, 1.0, 3.0));
+    map->addObject(seen("monitor", 2.0, 4.0, 1.0, 3.0));
+  }
+  const double q = m.room(1)->coverage;
+  ASSERT_GT(q, 0.99);
+  expectMass(m.room(1)->absence[0], 0.0, 0.0, 1.0);
+  expectMass(m.room(1)->absence[1], 0.0, 0.25 * q, 1.0 - 0.25 * q);
+  expectMass(m.room(1)->absence[2], 0.0, 0.0, 1.0);
+  expectMass(m.room(1)->total[0], 0.6, 0.0, 0.4);
+  expectMass(m.room(1)->total[1], 0.0, 1.0 - 0.7 * (1.0 - 0.25 * q), 0.7 * (1.0 - 0.25 * q));
+  expectMass(paper.room(1)->total[1], 0.0, 0.3, 0.7);
+  // Room 2 was never observed: no absence evidence, whatever the weight.
+  expectMass(m.room(2)->total[1], 0.0, 0.0, 1.0, 0.0);
+  // A sink fused into room 1 removes its absence evidence.
+  m.addObject(seen("sink", 3.0, 4.0, 1.0, 3.0));
+  m.addObject(seen("sink", 3.0, 4.0, 1.0, 3.0));
+  expectMass(m.room(1)->absence[1], 0.0, 0.0, 1.0);
+  expectMass(m.room(1)->total[1], 0.5 * 0.7 / (1.0 - 0.5 * 0.3), 0.3 * 0.5 / (1.0 - 0.5 * 0.3),
+             0.7 * 0.5 / (1.0 - 0.5 * 0.3));
+  c.absence_weight = 1.5;
+  std::string error;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("absence_weight"), std::string::npos) << error;
+}

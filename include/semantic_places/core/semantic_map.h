@@ -66,7 +66,14 @@ struct FusionConfig
   std::vector<std::string> place_ignore = {"doorway"};  ///< scans whose top class is one of these are skipped
   bool use_corridor_rules = true;                       ///< fuse the segmentation's corridor flag
   double corridor_mass = 0.6;                           ///< c of the corridor-rule evidence
-  std::size_t max_place_samples = 200000;               ///< oldest place samples are dropped beyond this
+  /**
+   * Our addition (0 = off, the paper's variant): evidence from the absence of objects. For every object type i
+   * with masses that has no instance fused in an observed room, each class k gets (0, w q m_h(i, k), 1 - w q m_h)
+   * with q the room's camera coverage (addCameraView()) and w this weight: the support i would have given k had it
+   * been there, turned against k and discounted by the chance it would have been seen.
+   */
+  double absence_weight = 0.0;
+  std::size_t max_place_samples = 200000;  ///< oldest place samples are dropped beyond this
 
   /// False with a reason naming the field when a value is out of range.
   bool validate(std::string* error) const;
@@ -112,18 +119,21 @@ struct RoomState
 {
   int id = 0;  ///< room id of the label image (>= 1)
   bool is_corridor = false;
-  std::vector<BinaryMass> objects;   ///< per class: Dempster/Yager combination of the fused instances
-  std::vector<BinaryMass> place;     ///< per class: place classifier evidence
-  std::vector<BinaryMass> corridor;  ///< per class: corridor-rule evidence
-  std::vector<BinaryMass> total;     ///< per class: objects (+) place (+) corridor
-  std::vector<double> conflict;      ///< per class: largest conflict K of any combination so far
-  int label = -1;                    ///< decided class index, -1 unknown
-  double label_score = 0.0;          ///< the decision's value (Bel, BetP or full-frame BetP)
-  int instances = 0;                 ///< object instances fused
-  int place_samples = 0;             ///< classifier scans used
-  std::vector<double> place_sum;     ///< sum of the classifier probabilities per classifier class
-  cv::Rect bbox;                     ///< layer cells (OccupancyGrid order) of the room
-  double centroid_x = 0.0;           ///< m
+  std::vector<BinaryMass> objects;       ///< per class: Dempster/Yager combination of the fused instances
+  std::vector<BinaryMass> place;         ///< per class: place classifier evidence
+  std::vector<BinaryMass> corridor;      ///< per class: corridor-rule evidence
+  std::vector<BinaryMass> absence;       ///< per class: evidence from absent objects (absence_weight > 0)
+  double coverage = 0.0;                 ///< fraction of the room's cells inside a camera view so far (addCameraView())
+  std::vector<std::string> fused_types;  ///< object types with an instance fused into the room
+  std::vector<BinaryMass> total;         ///< per class: objects (+) place (+) corridor
+  std::vector<double> conflict;          ///< per class: largest conflict K of any combination so far
+  int label = -1;                        ///< decided class index, -1 unknown
+  double label_score = 0.0;              ///< the decision's value (Bel, BetP or full-frame BetP)
+  int instances = 0;                     ///< object instances fused
+  int place_samples = 0;                 ///< classifier scans used
+  std::vector<double> place_sum;         ///< sum of the classifier probabilities per classifier class
+  cv::Rect bbox;                         ///< layer cells (OccupancyGrid order) of the room
+  double centroid_x = 0.0;               ///< m
   double centroid_y = 0.0;
   bool observed() const
   {
@@ -194,6 +204,13 @@ public:
   DirtyRect addObject(const ObjectObservation& observation);
   /// Adds one classifier output; returns the layer cells that changed.
   DirtyRect addPlace(const PlaceObservation& observation);
+  /**
+   * Marks the cells of the camera's room inside its horizontal field of view hfov (rad) between min_range and
+   * max_range (m) from (x, y) looking along yaw (map frame), rays stopping where the room ends; updates the room's
+   * coverage. The vertical field of view is not modelled. Coverage is not saved and restarts with setRooms().
+   * Returns the layer cells that changed (only with absence_weight > 0, when the coverage grew by 1 % or more).
+   */
+  DirtyRect addCameraView(double x, double y, double yaw, double hfov, double min_range, double max_range);
 
   /// Room id at a map-frame point (0: none).
   int roomAt(double x, double y) const;
@@ -286,7 +303,11 @@ private:
   FusionConfig config_;
   std::vector<double> prior_;  ///< training places per class, for ties
 
-  cv::Mat labels_;  ///< CV_32SC1, image convention
+  cv::Mat labels_;                         ///< CV_32SC1, image convention
+  cv::Mat seen_;                           ///< CV_8UC1, image convention: 1 where a camera view covered the cell
+  std::map<int, std::size_t> room_cells_;  ///< cells per room
+  std::map<int, std::size_t> seen_cells_;  ///< covered cells per room
+  std::map<int, double> coverage_used_;    ///< coverage at the room's last update
   int width_ = 0;
   int height_ = 0;
   double resolution_ = 0.05;

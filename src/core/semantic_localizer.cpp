@@ -51,6 +51,31 @@ std::string toString(LocalizationMode mode)
   return "semantic_laser";
 }
 
+std::string toString(RecoveryMode recovery)
+{
+  switch (recovery)
+  {
+    case RecoveryMode::NONE:
+      return "none";
+    case RecoveryMode::UNIFORM:
+      return "uniform";
+    case RecoveryMode::SEMANTIC:
+      return "semantic";
+  }
+  return "none";
+}
+
+bool parseRecoveryMode(const std::string& name, RecoveryMode* recovery)
+{
+  for (RecoveryMode r : {RecoveryMode::NONE, RecoveryMode::UNIFORM, RecoveryMode::SEMANTIC})
+    if (toString(r) == name)
+    {
+      *recovery = r;
+      return true;
+    }
+  return false;
+}
+
 bool parseLocalizationMode(const std::string& name, LocalizationMode* mode)
 {
   for (LocalizationMode m : {LocalizationMode::SEMANTIC, LocalizationMode::LASER, LocalizationMode::SEMANTIC_LASER,
@@ -171,6 +196,14 @@ bool SemanticLocalizerConfig::validate(std::string* error) const
   for (int i = 0; i < 6; ++i)
     if (!non_negative(alphas[i]))
       return fail(alpha_names[i], "must be finite and >= 0");
+  if (!non_negative(recovery_alpha_slow) || recovery_alpha_slow > 1.0)
+    return fail("recovery_alpha_slow", "must be in [0, 1]");
+  if (!non_negative(recovery_alpha_fast) || recovery_alpha_fast > 1.0)
+    return fail("recovery_alpha_fast", "must be in [0, 1]");
+  if (recovery != RecoveryMode::NONE && recovery_alpha_slow > 0.0 && recovery_alpha_fast <= recovery_alpha_slow)
+    return fail("recovery_alpha_fast", "must be > recovery_alpha_slow when the recovery is on");
+  if (!non_negative(recovery_max_fraction) || recovery_max_fraction > 1.0)
+    return fail("recovery_max_fraction", "must be in [0, 1]");
   if (!positive(laser_alpha) || laser_alpha > 1.0)
     return fail("laser_alpha", "must be in (0, 1]");
   if (!positive(laser_sigma_hit))
@@ -219,8 +252,31 @@ public:
   const CSemanticGridMap2D* semantic = nullptr;
   double laser_alpha = 1.0;
 
+  /// Streaming log-sum-exp over the particles of one step: of the prior log-weights and of log-weight + obs term.
+  struct LogSumExp
+  {
+    double max = -std::numeric_limits<double>::infinity();
+    double sum = 0.0;
+    void add(double v)
+    {
+      if (v > max)
+      {
+        sum = sum * std::exp(max - v) + 1.0;
+        max = v;
+      }
+      else
+        sum += std::exp(v - max);
+    }
+    double value() const
+    {
+      return sum > 0.0 ? max + std::log(sum) : -std::numeric_limits<double>::infinity();
+    }
+  };
+  mutable LogSumExp prior_weights;
+  mutable LogSumExp posterior_weights;
+
   double PF_SLAM_computeObservationLikelihoodForParticle(
-      const mrpt::bayes::CParticleFilter::TParticleFilterOptions& /*pf_options*/, const size_t /*index*/,
+      const mrpt::bayes::CParticleFilter::TParticleFilterOptions& /*pf_options*/, const size_t index,
       const mrpt::obs::CSensoryFrame& observation, const mrpt::poses::CPose3D& x) const override
   {
     double ll = 0.0;
@@ -232,6 +288,13 @@ public:
         ll += semantic->computeObservationLikelihood(*obs, x);
       else
         ll += laser_alpha * grid->computeObservationLikelihood(*obs, x);
+    }
+    // The hook runs before MRPT adds ll to the particle's log-weight: accumulate w_avg = sum_i w_i p(z | x_i) /
+    // sum_i w_i for augmented MCL (Table 8.3's w_avg, weighted because MRPT keeps weights between resamplings).
+    if (index < m_particles.size())
+    {
+      prior_weights.add(m_particles[index].log_w);
+      posterior_weights.add(m_particles[index].log_w + ll);
     }
     return ll;
   }
@@ -252,6 +315,18 @@ struct SemanticLocalizer::Impl
   double last_stamp = std::numeric_limits<double>::quiet_NaN();
   std::size_t updates = 0;
   std::mt19937_64 rng;
+  // Augmented MCL state (linear averages as in Table 8.3; 0 = not yet initialised, amcl's convention).
+  double w_slow = 0.0;
+  double w_fast = 0.0;
+  double last_p_inject = 0.0;
+  std::vector<std::size_t> free_cells;  ///< semantic-grid cell indices with P(free) >= free_threshold
+
+  void resetRecovery();
+  /// Systematic (low-variance) resampling of the MRPT set to equal weights.
+  void resampleEqual();
+  std::vector<Pose2D> sampleRecovery(std::size_t n, const PlaceObservation* place);
+  /// Augmented MCL after a step: updates w_slow / w_fast from log_w_avg and injects; returns the count injected.
+  std::size_t recover(double log_w_avg, const PlaceObservation* place);
 
   bool build(const OccupancyClassGrid& g, const PlaceObservationModel& m, const SemanticLocalizerConfig& c,
              std::string* error, const std::map<std::string, std::string>& class_map);
@@ -336,6 +411,11 @@ bool SemanticLocalizer::Impl::build(const OccupancyClassGrid& g, const PlaceObse
   lo.LF_decimation = static_cast<uint32_t>(config.laser_decimation);
   lo.enableLikelihoodCache = true;
 
+  free_cells.clear();
+  for (int cy = 0; cy < semantic->sizeY(); ++cy)
+    for (int cx = 0; cx < semantic->sizeX(); ++cx)
+      if (semantic->cellFree(cx, cy) >= config.free_threshold)
+        free_cells.push_back(static_cast<std::size_t>(cy) * static_cast<std::size_t>(semantic->sizeX()) + cx);
   maps = std::make_shared<mrpt::maps::CMultiMetricMap>();
   maps->maps.push_back(grid);
   maps->maps.push_back(semantic);
@@ -361,7 +441,10 @@ void SemanticLocalizer::Impl::configure()
   kld.KLD_maxSampleSize = static_cast<unsigned int>(config.max_particles);
   auto& o = pf.m_options;
   o.PF_algorithm = mrpt::bayes::CParticleFilter::pfStandardProposal;
-  o.resamplingMethod = mrpt::bayes::CParticleFilter::prSystematic;
+  // KLD sampling draws a set of unknown size through fastDrawSample(), which MRPT 2.5.8 only implements for
+  // multinomial resampling (prepareFastDrawSample throws for the others); the fixed-size filter keeps systematic.
+  o.resamplingMethod =
+      config.kld_adaptive ? mrpt::bayes::CParticleFilter::prMultinomial : mrpt::bayes::CParticleFilter::prSystematic;
   o.adaptiveSampleSize = config.kld_adaptive;
   o.BETA = config.resample_ess;
   o.sampleSize = 1;
@@ -434,6 +517,7 @@ void SemanticLocalizer::resetUniformFreeSpace()
                                    static_cast<int>(impl_->config.particles));
   impl_->accumulated = mrpt::poses::CPose2D();
   impl_->updates = 0;
+  impl_->resetRecovery();
 }
 
 void SemanticLocalizer::resetGaussian(const Pose2D& mean, const std::array<double, 9>& cov)
@@ -467,6 +551,7 @@ void SemanticLocalizer::resetGaussian(const Pose2D& mean, const std::array<doubl
   }
   impl_->accumulated = mrpt::poses::CPose2D();
   impl_->updates = 0;
+  impl_->resetRecovery();
 }
 
 LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, const LaserScan* scan,
@@ -546,7 +631,12 @@ LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, cons
     z->sensorPose = mrpt::poses::CPose3D(laser_pose.x, laser_pose.y, 0.0, laser_pose.theta, 0.0, 0.0);
     sf.insert(z);
   }
+  s.pdf.prior_weights = SemanticMonteCarloLocalization2D::LogSumExp();
+  s.pdf.posterior_weights = SemanticMonteCarloLocalization2D::LogSumExp();
   s.pf.executeOn(s.pdf, &actions, &sf);
+  result.log_w_avg = s.pdf.posterior_weights.value() - s.pdf.prior_weights.value();
+  result.injected =
+      s.recover(result.log_w_avg, use_place && place && place->valid(s.model.classes.size()) ? place : nullptr);
   const auto t1 = std::chrono::steady_clock::now();
   s.accumulated = mrpt::poses::CPose2D();
   s.last_stamp = stamp;
@@ -555,6 +645,161 @@ LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, cons
   result.seconds = std::chrono::duration<double>(t1 - t0).count();
   result.particles = s.pdf.m_particles.size();
   return result;
+}
+
+void SemanticLocalizer::Impl::resetRecovery()
+{
+  w_slow = 0.0;
+  w_fast = 0.0;
+  last_p_inject = 0.0;
+}
+
+void SemanticLocalizer::Impl::resampleEqual()
+{
+  auto& parts = pdf.m_particles;
+  const std::size_t n = parts.size();
+  if (n == 0)
+    return;
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (const auto& p : parts)
+    max_lw = std::max(max_lw, p.log_w);
+  std::vector<double> cdf(n);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    sum += std::exp(parts[i].log_w - max_lw);
+    cdf[i] = sum;
+  }
+  // Low-variance sampler (Probabilistic Robotics Table 4.4): one uniform offset, n equally spaced pointers.
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double step = sum / static_cast<double>(n);
+  double r = u01(rng) * step;
+  std::vector<mrpt::math::TPose2D> next(n);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i, r += step)
+  {
+    while (j + 1 < n && cdf[j] < r)
+      ++j;
+    next[i] = parts[j].d;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    parts[i].d = next[i];
+    parts[i].log_w = 0.0;
+  }
+}
+
+std::vector<Pose2D> SemanticLocalizer::Impl::sampleRecovery(std::size_t n, const PlaceObservation* place)
+{
+  std::vector<Pose2D> out;
+  if (n == 0 || free_cells.empty() || !semantic)
+    return out;
+  out.reserve(n);
+  const bool semantic_proposal =
+      config.recovery == RecoveryMode::SEMANTIC && place && place->valid(model.classes.size());
+  const std::size_t sx = static_cast<std::size_t>(semantic->sizeX());
+  std::vector<double> cdf;
+  if (semantic_proposal)
+  {
+    // Semantic sensor resetting: a free cell with probability proportional to Eq. 5's floored class term
+    // eps + (1 - eps) L(z | xi(cell)), so cells of the observed class dominate and no free cell is impossible.
+    CObservationPlaceClass z;
+    z.label = place->label;
+    z.probabilities = place->probabilities;
+    const double eps = config.semantic_epsilon;
+    cdf.resize(free_cells.size());
+    double sum = 0.0;
+    for (std::size_t i = 0; i < free_cells.size(); ++i)
+    {
+      const int cx = static_cast<int>(free_cells[i] % sx);
+      const int cy = static_cast<int>(free_cells[i] / sx);
+      sum += eps + (1.0 - eps) * semantic->classLikelihood(z, cx, cy);
+      cdf[i] = sum;
+    }
+  }
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::uniform_int_distribution<std::size_t> pick(0, free_cells.size() - 1);
+  const double res = semantic->resolution();
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    std::size_t i = 0;
+    if (semantic_proposal)
+    {
+      const double r = u01(rng) * cdf.back();
+      i = static_cast<std::size_t>(std::lower_bound(cdf.begin(), cdf.end(), r) - cdf.begin());
+      i = std::min(i, free_cells.size() - 1);
+    }
+    else
+      i = pick(rng);
+    const double cx = static_cast<double>(free_cells[i] % sx);
+    const double cy = static_cast<double>(free_cells[i] / sx);
+    Pose2D p;
+    p.x = semantic->xMin() + (cx + u01(rng)) * res;
+    p.y = semantic->yMin() + (cy + u01(rng)) * res;
+    p.theta = -PI + 2.0 * PI * u01(rng);
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::size_t SemanticLocalizer::Impl::recover(double log_w_avg, const PlaceObservation* place)
+{
+  last_p_inject = 0.0;
+  if (config.recovery == RecoveryMode::NONE || config.recovery_alpha_slow <= 0.0 || !std::isfinite(log_w_avg))
+    return 0;
+  // Table 8.3: w_slow += alpha_slow (w_avg - w_slow), w_fast += alpha_fast (w_avg - w_fast); amcl initialises both
+  // with the first w_avg. Clamped so that exp() stays a normal double.
+  const double w_avg = std::exp(std::clamp(log_w_avg, -700.0, 700.0));
+  w_slow = w_slow == 0.0 ? w_avg : w_slow + config.recovery_alpha_slow * (w_avg - w_slow);
+  w_fast = w_fast == 0.0 ? w_avg : w_fast + config.recovery_alpha_fast * (w_avg - w_fast);
+  if (!(w_slow > 0.0))
+    return 0;
+  const double p = std::min(config.recovery_max_fraction, std::max(0.0, 1.0 - w_fast / w_slow));
+  last_p_inject = p;
+  if (!(p > 0.0))
+    return 0;
+  // Resample to equal weights, then replace each particle with probability p (Table 8.3, line 11).
+  resampleEqual();
+  auto& parts = pdf.m_particles;
+  std::bernoulli_distribution coin(p);
+  std::vector<std::size_t> replaced;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (coin(rng))
+      replaced.push_back(i);
+  const std::vector<Pose2D> poses = sampleRecovery(replaced.size(), place);
+  for (std::size_t k = 0; k < poses.size(); ++k)
+  {
+    auto& d = parts[replaced[k]].d;
+    d.x = poses[k].x;
+    d.y = poses[k].y;
+    d.phi = poses[k].theta;
+  }
+  // amcl resets the averages after an injection ("to avoid spiraling off into complete randomness").
+  w_slow = 0.0;
+  w_fast = 0.0;
+  return poses.size();
+}
+
+double SemanticLocalizer::recoveryLogWSlow() const
+{
+  return impl_->w_slow > 0.0 ? std::log(impl_->w_slow) : std::numeric_limits<double>::quiet_NaN();
+}
+
+double SemanticLocalizer::recoveryLogWFast() const
+{
+  return impl_->w_fast > 0.0 ? std::log(impl_->w_fast) : std::numeric_limits<double>::quiet_NaN();
+}
+
+double SemanticLocalizer::recoveryProbability() const
+{
+  return impl_->last_p_inject;
+}
+
+std::vector<Pose2D> SemanticLocalizer::sampleRecoveryPoses(std::size_t n, const PlaceObservation* place)
+{
+  if (!impl_->initialized)
+    return {};
+  return impl_->sampleRecovery(n, place);
 }
 
 Pose2D SemanticLocalizer::meanPose() const

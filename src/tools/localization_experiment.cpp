@@ -77,6 +77,7 @@ struct RunResult
   std::size_t updates = 0;
   std::vector<double> update_seconds;
   double mean_particles = 0.0;
+  std::size_t injected = 0;  ///< particles replaced by the recovery over the run
 };
 
 struct Observation
@@ -115,6 +116,15 @@ int main(int argc, char** argv)
   args.option("laser-alpha", "A", "laser tempering exponent in (0, 1] (1 = MRPT's likelihood field)", "1.0");
   args.option("laser-max-corr", "M", "likelihood-field distance cap (m)", "0.3");
   args.option("resample-ess", "F", "resample when ESS < F (fixed-size filter)", "0.5");
+  args.option("recovery", "R",
+              "none | uniform | semantic: augmented-MCL injection (uniform free space, or "
+              "semantic sensor resetting from the place observation)",
+              "none");
+  args.option("recovery-alpha-slow", "A", "augmented MCL long-term rate (0 = off)", "0.001");
+  args.option("recovery-alpha-fast", "A", "augmented MCL short-term rate", "0.1");
+  args.option("recovery-max-fraction", "F", "at most this fraction of the set replaced per update", "0.25");
+  args.flag("kld", "MRPT KLD adaptive sampling (--particles is the maximum; --min-particles)");
+  args.option("min-particles", "N", "KLD minimum set size", "500");
   args.option("laser-pose", "X,Y,YAW", "laser in the base frame (m, m, deg)", "0,0,0");
   args.option("max-error", "M", "position tolerance of success", "0.5");
   args.option("max-error-deg", "DEG", "heading tolerance of success", "15");
@@ -178,7 +188,14 @@ int main(int argc, char** argv)
   }
   if (modes.empty())
     return bad("--mode: no mode given");
-  long long particles = 0, runs = 0, seed = 0, decimation = 0, max_scans = 0;
+  long long particles = 0, runs = 0, seed = 0, decimation = 0, max_scans = 0, min_particles = 0;
+  double rec_slow = 0, rec_fast = 0, rec_max = 0;
+  if (!args.getDouble("recovery-alpha-slow", &rec_slow) || !args.getDouble("recovery-alpha-fast", &rec_fast) ||
+      !args.getDouble("recovery-max-fraction", &rec_max) || !args.getInt("min-particles", &min_particles))
+    return tools::EXIT_BAD_INPUT;
+  RecoveryMode recovery = RecoveryMode::NONE;
+  if (!parseRecoveryMode(args.get("recovery"), &recovery))
+    return bad("--recovery: unknown value '" + args.get("recovery") + "' (none, uniform, semantic)");
   double accuracy = 0, alpha = 0, epsilon = 0, min_d = 0, min_a_deg = 0, max_err = 0, max_err_deg = 0, sigma = 0,
          max_corr = 0, resample_ess = 0, laser_alpha = 0;
   if (!args.getInt("particles", &particles) || !args.getInt("runs", &runs) || !args.getInt("seed", &seed) ||
@@ -302,6 +319,13 @@ int main(int argc, char** argv)
   base.laser_alpha = laser_alpha;
   base.resample_ess = resample_ess;
   base.occupancy_prior = !args.has("no-occupancy-prior");
+  base.recovery = recovery;
+  base.recovery_alpha_slow = rec_slow;
+  base.recovery_alpha_fast = rec_fast;
+  base.recovery_max_fraction = rec_max;
+  base.kld_adaptive = args.has("kld");
+  base.max_particles = static_cast<std::size_t>(particles);
+  base.min_particles = static_cast<std::size_t>(std::max<long long>(1, std::min(min_particles, particles)));
   if (!base.validate(&error))
     return bad(error);
   const bool json = args.has("json");
@@ -327,6 +351,9 @@ int main(int argc, char** argv)
   out["laser"] = {
       {"sigma_hit", sigma}, {"max_corr_dist", max_corr}, {"decimation", decimation}, {"alpha", laser_alpha}};
   out["resample_ess"] = resample_ess;
+  out["recovery"] = {
+      {"mode", toString(recovery)}, {"alpha_slow", rec_slow}, {"alpha_fast", rec_fast}, {"max_fraction", rec_max}};
+  out["kld_adaptive"] = base.kld_adaptive;
   out["start"] = args.has("tracking") ? "gaussian around the true start pose" : "uniform over free space";
   out["tolerance"] = {{"xy", max_err}, {"theta_deg", max_err_deg}};
   double path_length = 0.0;
@@ -398,6 +425,7 @@ int main(int argc, char** argv)
           continue;
         rr.update_seconds.push_back(up.seconds);
         particle_sum += static_cast<double>(up.particles);
+        rr.injected += up.injected;
         const Pose2D m = loc.meanPose();
         err_xy.push_back(std::hypot(m.x - (*e.pose)[0], m.y - (*e.pose)[1]));
         err_th.push_back(std::abs(wrap(m.theta - (*e.pose)[2])));
@@ -459,6 +487,8 @@ int main(int argc, char** argv)
                          {"final_error_xy", number(rr.final_error_xy)},
                          {"final_error_theta_deg", number(rr.final_error_theta * 180.0 / PI)},
                          {"updates", rr.updates},
+                         {"injected", rr.injected},
+                         {"mean_particles", rr.mean_particles},
                          {"distance", rr.distance_total}});
     }
     nlohmann::json m;

@@ -8,6 +8,7 @@
 #include <mrpt/serialization/CArchive.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "semantic_places/core/labelled_map.h"
@@ -424,4 +425,207 @@ TEST(SemanticLocalizer, LaserTemperingFlattensTheLaserTerm)
     spread[k] = cov[0] + cov[4];
   }
   EXPECT_GT(spread[1], 2.0 * spread[0]) << spread[0] << " vs " << spread[1];
+}
+
+// ------------------------------------------------------------------------------------------------------------------
+// Recovery from wrong modes (augmented MCL, Probabilistic Robotics Table 8.3) and semantic sensor resetting.
+
+namespace
+{
+SemanticLocalizerConfig recoveryConfig(RecoveryMode recovery)
+{
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::SEMANTIC;
+  c.particles = 2000;
+  c.semantic_epsilon = 0.1;
+  c.recovery = recovery;
+  c.recovery_alpha_slow = 0.01;
+  c.recovery_alpha_fast = 0.5;
+  c.recovery_max_fraction = 1.0;
+  c.seed = 3;
+  return c;
+}
+
+const std::array<double, 9> SMALL_COV = {0.04, 0, 0, 0, 0.04, 0, 0, 0, 0.01};
+}  // namespace
+
+TEST(SemanticLocalizerRecovery, ValidationAndNames)
+{
+  SemanticLocalizerConfig c = recoveryConfig(RecoveryMode::UNIFORM);
+  std::string error;
+  EXPECT_TRUE(c.validate(&error)) << error;
+  c.recovery_alpha_fast = 0.005;  // must exceed alpha_slow
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("recovery_alpha_fast"), std::string::npos) << error;
+  c = recoveryConfig(RecoveryMode::UNIFORM);
+  c.recovery_alpha_slow = 1.5;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("recovery_alpha_slow"), std::string::npos) << error;
+  c = recoveryConfig(RecoveryMode::UNIFORM);
+  c.recovery_max_fraction = -0.1;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("recovery_max_fraction"), std::string::npos) << error;
+  RecoveryMode r = RecoveryMode::NONE;
+  EXPECT_TRUE(parseRecoveryMode("semantic", &r));
+  EXPECT_EQ(r, RecoveryMode::SEMANTIC);
+  EXPECT_EQ(toString(RecoveryMode::UNIFORM), "uniform");
+  EXPECT_FALSE(parseRecoveryMode("random", &r));
+  EXPECT_TRUE(SemanticLocalizerConfig().recovery == RecoveryMode::NONE);  // off by default
+}
+
+TEST(SemanticLocalizerRecovery, NoInjectionWhileTheObservationsAgreeWithTheCloud)
+{
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8),
+                       recoveryConfig(RecoveryMode::UNIFORM), &error))
+      << error;
+  loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, SMALL_COV);
+  PlaceObservation z;
+  z.label = 0;  // "a", where the cloud is
+  for (int k = 0; k < 10; ++k)
+  {
+    const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &z, k, true);
+    ASSERT_TRUE(u.updated);
+    // Every particle is in a class-a cell of an all-free map: w_avg = eps + (1 - eps) 0.8 = 0.82 exactly.
+    EXPECT_NEAR(u.log_w_avg, std::log(0.82), 1e-9);
+    EXPECT_EQ(u.injected, 0u);
+    EXPECT_DOUBLE_EQ(loc.recoveryProbability(), 0.0);
+  }
+  EXPECT_NEAR(loc.recoveryLogWSlow(), std::log(0.82), 1e-9);
+  EXPECT_NEAR(loc.recoveryLogWFast(), std::log(0.82), 1e-9);
+}
+
+TEST(SemanticLocalizerRecovery, InjectionTriggersWhenTheShortTermLikelihoodDrops)
+{
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8),
+                       recoveryConfig(RecoveryMode::UNIFORM), &error))
+      << error;
+  loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, SMALL_COV);
+  PlaceObservation a;
+  a.label = 0;
+  PlaceObservation b;
+  b.label = 1;  // contradicts the cloud
+  EXPECT_EQ(loc.update(Pose2D{}, nullptr, Pose2D{}, &a, 0.0, true).injected, 0u);
+  const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &b, 1.0, true);
+  EXPECT_NEAR(u.log_w_avg, std::log(0.28), 1e-9);  // eps + (1 - eps) 0.2
+  // w_slow = 0.82 + 0.01 (0.28 - 0.82) = 0.8146, w_fast = 0.82 + 0.5 (0.28 - 0.82) = 0.55.
+  const double p = 1.0 - 0.55 / 0.8146;
+  EXPECT_NEAR(loc.recoveryProbability(), p, 1e-9);
+  // Bernoulli(p) per particle: 2000 p = 650, sd 21.
+  EXPECT_NEAR(static_cast<double>(u.injected), 2000.0 * p, 100.0);
+  EXPECT_EQ(loc.particleCount(), 2000u);
+  // The averages restart after an injection (amcl).
+  EXPECT_TRUE(std::isnan(loc.recoveryLogWSlow()));
+  // Uniform injection: about half of the injected particles are in the right half now.
+  const auto poses = loc.particlePoses();
+  std::size_t right = 0;
+  for (const auto& q : poses)
+    right += q.x >= 10.0 ? 1 : 0;
+  EXPECT_NEAR(static_cast<double>(right), 0.5 * static_cast<double>(u.injected), 60.0);
+}
+
+TEST(SemanticLocalizerRecovery, CappedByTheMaximumFraction)
+{
+  SemanticLocalizerConfig c = recoveryConfig(RecoveryMode::UNIFORM);
+  c.recovery_max_fraction = 0.1;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, SMALL_COV);
+  PlaceObservation a;
+  a.label = 0;
+  PlaceObservation b;
+  b.label = 1;
+  loc.update(Pose2D{}, nullptr, Pose2D{}, &a, 0.0, true);
+  const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &b, 1.0, true);
+  EXPECT_DOUBLE_EQ(loc.recoveryProbability(), 0.1);
+  EXPECT_NEAR(static_cast<double>(u.injected), 200.0, 60.0);
+}
+
+TEST(SemanticLocalizerRecovery, SemanticProposalFollowsTheObservedClass)
+{
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8),
+                       recoveryConfig(RecoveryMode::SEMANTIC), &error))
+      << error;
+  PlaceObservation b;
+  b.label = 1;
+  const auto poses = loc.sampleRecoveryPoses(20000, &b);
+  ASSERT_EQ(poses.size(), 20000u);
+  double right = 0.0;
+  for (const auto& q : poses)
+  {
+    ASSERT_TRUE(q.x >= 0.0 && q.x <= 20.0 && q.y >= 0.0 && q.y <= 10.0);
+    ASSERT_TRUE(q.theta >= -M_PI && q.theta <= M_PI);
+    right += q.x >= 10.0 ? 1.0 : 0.0;
+  }
+  // Equal areas: P(right) = 0.82 / (0.82 + 0.28).
+  EXPECT_NEAR(right / 20000.0, 0.82 / 1.10, 0.015);
+  // Without a place observation the proposal is uniform over free space.
+  const auto uniform = loc.sampleRecoveryPoses(20000, nullptr);
+  right = 0.0;
+  for (const auto& q : uniform)
+    right += q.x >= 10.0 ? 1.0 : 0.0;
+  EXPECT_NEAR(right / 20000.0, 0.5, 0.015);
+}
+
+TEST(SemanticLocalizerRecovery, SemanticResettingRevivesTheTrueHalf)
+{
+  // The cloud sits in the left half and agrees with three "a" observations; then the robot is in the right half
+  // (kidnapped: every later observation says "b"). Without recovery no particle is ever in the right half; with
+  // semantic resetting most of the mass moves there. (A cloud that never agreed gives no drop, so no injection.)
+  PlaceObservation a;
+  a.label = 0;
+  PlaceObservation b;
+  b.label = 1;
+  std::map<RecoveryMode, double> right_mass;
+  for (RecoveryMode r : {RecoveryMode::NONE, RecoveryMode::SEMANTIC})
+  {
+    SemanticLocalizer loc;
+    std::string error;
+    ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8), recoveryConfig(r), &error))
+        << error;
+    loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, SMALL_COV);
+    std::size_t injected = 0;
+    for (int k = 0; k < 15; ++k)
+      injected += loc.update(Pose2D{}, nullptr, Pose2D{}, k < 3 ? &a : &b, k, true).injected;
+    if (r == RecoveryMode::NONE)
+      EXPECT_EQ(injected, 0u);
+    else
+      EXPECT_GT(injected, 0u);
+    right_mass[r] = 1.0 - massLeft(loc);
+  }
+  EXPECT_LT(right_mass[RecoveryMode::NONE], 0.01);
+  EXPECT_GT(right_mass[RecoveryMode::SEMANTIC], 0.6);
+}
+
+TEST(SemanticLocalizer, KldAdaptiveSamplingRunsAndBoundsTheSetSize)
+{
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::SEMANTIC;
+  c.kld_adaptive = true;
+  c.particles = 5000;
+  c.min_particles = 100;
+  c.max_particles = 5000;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, {0.0025, 0, 0, 0, 0.0025, 0, 0, 0, 0.0003});
+  PlaceObservation a;
+  a.label = 0;
+  for (int k = 0; k < 3; ++k)
+  {
+    LocalizerUpdate u;
+    ASSERT_NO_THROW(u = loc.update(Pose2D{0.3, 0.0, 0.0}, nullptr, Pose2D{}, &a, k, true));
+    ASSERT_TRUE(u.updated);
+    EXPECT_TRUE(std::isfinite(u.log_w_avg));
+    // A cloud of 0.05 m std falls into a few KLD bins: far fewer than 5000 particles, at least the minimum.
+    EXPECT_GE(u.particles, 100u);
+    EXPECT_LT(u.particles, 2000u);
+  }
+  EXPECT_NEAR(loc.meanPose().x, 5.9, 0.1);
 }

@@ -39,6 +39,19 @@ enum class LocalizationMode
   ODOMETRY         ///< occupancy prior only (no observation at all)
 };
 
+/// Where augmented MCL injects particles when the short-term average likelihood falls below the long-term one.
+enum class RecoveryMode
+{
+  NONE,     ///< no injection (default)
+  UNIFORM,  ///< Probabilistic Robotics Table 8.3: poses uniform over free space, uniform heading
+  SEMANTIC  ///< semantic sensor resetting: free cells drawn with probability proportional to P(z | class of the cell)
+};
+
+/// "none", "uniform", "semantic".
+std::string toString(RecoveryMode recovery);
+/// Parses the names of toString(RecoveryMode); false for anything else.
+bool parseRecoveryMode(const std::string& name, RecoveryMode* recovery);
+
 /// "semantic", "laser", "semantic_laser", "odometry".
 std::string toString(LocalizationMode mode);
 /// Parses the names of toString(); false for anything else.
@@ -102,6 +115,16 @@ struct SemanticLocalizerConfig
   double kld_delta = 0.01;                                    ///< KLD_delta (amcl: 1 - kld_z, kld_z 0.99)
   double resample_ess = 0.5;  ///< resample when ESS < this fraction (BETA), fixed-size filter only
 
+  // Recovery from wrong modes: augmented MCL (Thrun et al., Probabilistic Robotics, Table 8.3; amcl's
+  // recovery_alpha_slow / recovery_alpha_fast). w_avg = mean over the particles of the observation likelihood of a
+  // step; w_slow += alpha_slow (w_avg - w_slow), w_fast += alpha_fast (w_avg - w_fast); after the step the set is
+  // resampled and each particle replaced with probability max(0, 1 - w_fast / w_slow) (capped at
+  // recovery_max_fraction) by an injected pose. Off when recovery is NONE or alpha_slow is 0 (the default).
+  RecoveryMode recovery = RecoveryMode::NONE;
+  double recovery_alpha_slow = 0.0;     ///< amcl default 0 (= off); Thrun suggests alpha_slow << alpha_fast
+  double recovery_alpha_fast = 0.0;     ///< in [0, 1]
+  double recovery_max_fraction = 0.25;  ///< at most this fraction of the set is replaced in one step, in [0, 1]
+
   // Motion model: MRPT's Gaussian odometry model, standard deviations per update (amcl's roles of the alphas):
   // std_xy = odom_additional_std_xy + odom_alpha3 trans + odom_alpha4 |rot|,
   // std_theta = odom_additional_std_phi + odom_alpha2 trans + odom_alpha1 |rot|.
@@ -146,6 +169,8 @@ struct LocalizerUpdate
   bool updated = false;       ///< the filter ran (enough motion, or force)
   double seconds = 0.0;       ///< wall time of the filter step
   std::size_t particles = 0;  ///< particle count after the step
+  double log_w_avg = 0.0;     ///< log of the mean observation likelihood over the particles (augmented MCL's w_avg)
+  std::size_t injected = 0;   ///< particles replaced by the recovery in this step
 };
 
 /**
@@ -201,6 +226,18 @@ public:
   bool converged() const;
   /// stamp of the last update() that ran the filter; NaN before the first.
   double lastUpdateStamp() const;
+  /// Augmented MCL's long- and short-term average likelihoods (log), NaN before the first step with recovery.
+  double recoveryLogWSlow() const;
+  double recoveryLogWFast() const;
+  /// Probability of replacing a particle that the recovery computed in the last step (0 when off).
+  double recoveryProbability() const;
+  /**
+   * Draws n poses from the recovery's proposal: with recovery SEMANTIC and a valid place observation, free cells
+   * (P(free) >= free_threshold) with probability proportional to eps + (1 - eps) L(z | class of the cell) (Eq. 5's
+   * floored class term, no tempering); otherwise uniformly over the free cells. Uniform position inside the cell,
+   * uniform heading. Exposed for tests; uses the filter's seeded generator.
+   */
+  std::vector<Pose2D> sampleRecoveryPoses(std::size_t n, const PlaceObservation* place);
   /// Number of filter steps run since the last reset.
   std::size_t updateCount() const;
   const SemanticLocalizerConfig& config() const;

@@ -59,6 +59,18 @@ kld_bin_a: 0.0873
 # Unit: fraction of N. (0, 1]. Default: 0.5
 resample_ess: 0.5
 
+# Recovery from a wrong mode (augmented MCL, Probabilistic Robotics Table 8.3; amcl's recovery_alpha_slow/_fast):
+# w_slow and w_fast follow the mean observation likelihood with these rates, and when w_fast < w_slow each particle
+# is replaced with probability 1 - w_fast / w_slow (at most recovery_max_fraction) by a pose uniform over free
+# space (recovery: uniform) or from cells of the observed place class, weighted by P(z | class) (recovery: semantic,
+# "semantic sensor resetting"; uniform when no place label is given). none | uniform | semantic. Default: none
+recovery: none
+# Units: 1 / update. 0 <= slow < fast <= 1 when on (Thrun: slow << fast). Defaults: 0.0, 0.0 (amcl's: 0.001, 0.1)
+recovery_alpha_slow: 0.0
+recovery_alpha_fast: 0.0
+# Unit: fraction of N. [0, 1]. Default: 0.25
+recovery_max_fraction: 0.25
+
 # Filter steps: after this much odometry translation or rotation since the previous step (amcl's names), and on
 # the first scan after start, initialpose or global_localization, and after request_nomotion_update.
 # Units: m, rad. Defaults: 0.2, 0.5236 (pi / 6)

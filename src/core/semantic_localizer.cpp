@@ -239,6 +239,27 @@ bool SemanticLocalizerConfig::validate(std::string* error) const
 
 namespace
 {
+/// Streaming log-sum-exp: value() = log(sum_i exp(v_i)) without overflow.
+struct LogSumExpAccumulator
+{
+  double max = -std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  void add(double v)
+  {
+    if (v > max)
+    {
+      sum = sum * std::exp(max - v) + 1.0;
+      max = v;
+    }
+    else
+      sum += std::exp(v - max);
+  }
+  double value() const
+  {
+    return sum > 0.0 ? max + std::log(sum) : -std::numeric_limits<double>::infinity();
+  }
+};
+
 /**
  * CMonteCarloLocalization2D with the per-particle hook scoring the two maps directly: the laser scan against the
  * occupancy grid (MRPT's likelihood field) scaled by laser_alpha, every CObservationPlaceClass against the semantic
@@ -252,28 +273,9 @@ public:
   const CSemanticGridMap2D* semantic = nullptr;
   double laser_alpha = 1.0;
 
-  /// Streaming log-sum-exp over the particles of one step: of the prior log-weights and of log-weight + obs term.
-  struct LogSumExp
-  {
-    double max = -std::numeric_limits<double>::infinity();
-    double sum = 0.0;
-    void add(double v)
-    {
-      if (v > max)
-      {
-        sum = sum * std::exp(max - v) + 1.0;
-        max = v;
-      }
-      else
-        sum += std::exp(v - max);
-    }
-    double value() const
-    {
-      return sum > 0.0 ? max + std::log(sum) : -std::numeric_limits<double>::infinity();
-    }
-  };
-  mutable LogSumExp prior_weights;
-  mutable LogSumExp posterior_weights;
+  /// Over the particles of one step: log-sum-exp of the prior log-weights and of log-weight + observation term.
+  mutable LogSumExpAccumulator prior_weights;
+  mutable LogSumExpAccumulator posterior_weights;
 
   double PF_SLAM_computeObservationLikelihoodForParticle(
       const mrpt::bayes::CParticleFilter::TParticleFilterOptions& /*pf_options*/, const size_t index,
@@ -327,6 +329,8 @@ struct SemanticLocalizer::Impl
   std::vector<Pose2D> sampleRecovery(std::size_t n, const PlaceObservation* place);
   /// Augmented MCL after a step: updates w_slow / w_fast from log_w_avg and injects; returns the count injected.
   std::size_t recover(double log_w_avg, const PlaceObservation* place);
+  /// The lean SEMANTIC / ODOMETRY step (config.semantic_fast_path); returns log w_avg.
+  double leanStep(const mrpt::obs::CActionRobotMovement2D& move, const CObservationPlaceClass& z);
 
   bool build(const OccupancyClassGrid& g, const PlaceObservationModel& m, const SemanticLocalizerConfig& c,
              std::string* error, const std::map<std::string, std::string>& class_map);
@@ -621,8 +625,9 @@ LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, cons
   }
   // Always one place observation: MRPT skips the whole step (prediction included) on an empty sensory frame. In
   // LASER mode it carries no class information and the prior is off, so it scores 0.
+  auto place_obs = std::make_shared<CObservationPlaceClass>();
   {
-    auto z = std::make_shared<CObservationPlaceClass>();
+    auto& z = place_obs;
     if (use_place && place && place->valid(s.model.classes.size()))
     {
       z->label = place->label;
@@ -631,10 +636,20 @@ LocalizerUpdate SemanticLocalizer::update(const Pose2D& odometry_increment, cons
     z->sensorPose = mrpt::poses::CPose3D(laser_pose.x, laser_pose.y, 0.0, laser_pose.theta, 0.0, 0.0);
     sf.insert(z);
   }
-  s.pdf.prior_weights = SemanticMonteCarloLocalization2D::LogSumExp();
-  s.pdf.posterior_weights = SemanticMonteCarloLocalization2D::LogSumExp();
-  s.pf.executeOn(s.pdf, &actions, &sf);
-  result.log_w_avg = s.pdf.posterior_weights.value() - s.pdf.prior_weights.value();
+  const bool lean = s.config.semantic_fast_path && !s.config.kld_adaptive &&
+                    (mode == LocalizationMode::SEMANTIC || mode == LocalizationMode::ODOMETRY);
+  if (lean)
+  {
+    result.fast_path = true;
+    result.log_w_avg = s.leanStep(move, *place_obs);
+  }
+  else
+  {
+    s.pdf.prior_weights = LogSumExpAccumulator();
+    s.pdf.posterior_weights = LogSumExpAccumulator();
+    s.pf.executeOn(s.pdf, &actions, &sf);
+    result.log_w_avg = s.pdf.posterior_weights.value() - s.pdf.prior_weights.value();
+  }
   result.injected =
       s.recover(result.log_w_avg, use_place && place && place->valid(s.model.classes.size()) ? place : nullptr);
   const auto t1 = std::chrono::steady_clock::now();
@@ -687,6 +702,69 @@ void SemanticLocalizer::Impl::resampleEqual()
     parts[i].d = next[i];
     parts[i].log_w = 0.0;
   }
+}
+
+double SemanticLocalizer::Impl::leanStep(const mrpt::obs::CActionRobotMovement2D& move, const CObservationPlaceClass& z)
+{
+  auto& parts = pdf.m_particles;
+  const std::size_t n = parts.size();
+  // Prediction: the increment's Gaussian (mean, covariance) exactly as MRPT's mmGaussian model builds it, drawn
+  // through its Cholesky factor and composed with each particle (pose (+) increment, as the MRPT filter does).
+  const auto [cov, mean] = move.poseChange->getCovarianceAndMean();
+  double l[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j <= i; ++j)
+    {
+      double v = cov(i, j);
+      for (int k = 0; k < j; ++k)
+        v -= l[i][k] * l[j][k];
+      if (i == j)
+        l[i][i] = (std::isfinite(v) && v > 0.0) ? std::sqrt(v) : 0.0;
+      else
+        l[i][j] = l[j][j] > 0.0 && std::isfinite(v) ? v / l[j][j] : 0.0;
+    }
+  const double mx = mean.x();
+  const double my = mean.y();
+  const double mphi = mean.phi();
+  std::normal_distribution<double> n01(0.0, 1.0);
+  LogSumExpAccumulator prior;
+  LogSumExpAccumulator posterior;
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double z0 = n01(rng);
+    const double z1 = n01(rng);
+    const double z2 = n01(rng);
+    const double ix = mx + l[0][0] * z0;
+    const double iy = my + l[1][0] * z0 + l[1][1] * z1;
+    const double iphi = mphi + l[2][0] * z0 + l[2][1] * z1 + l[2][2] * z2;
+    auto& d = parts[i].d;
+    const double c = std::cos(d.phi);
+    const double sn = std::sin(d.phi);
+    d.x += c * ix - sn * iy;
+    d.y += sn * ix + c * iy;
+    d.phi = wrapAngle(d.phi + iphi);
+    // Update: the same Eq. 5 term the MRPT hook adds (the cell at the robot pose).
+    const double ll = semantic->logLikelihoodAt(z, d.x, d.y);
+    prior.add(parts[i].log_w);
+    parts[i].log_w += ll;
+    posterior.add(parts[i].log_w);
+    max_lw = std::max(max_lw, parts[i].log_w);
+  }
+  // Normalisation (max log-weight 0, as MRPT's normalizeWeights) and ESS = 1 / (N sum w^2) as a fraction.
+  double sum = 0.0;
+  double sum2 = 0.0;
+  for (auto& p : parts)
+  {
+    p.log_w -= max_lw;
+    const double w = std::exp(p.log_w);
+    sum += w;
+    sum2 += w * w;
+  }
+  const double ess = sum2 > 0.0 ? (sum * sum) / (sum2 * static_cast<double>(n)) : 0.0;
+  if (ess < config.resample_ess)
+    resampleEqual();
+  return posterior.value() - prior.value();
 }
 
 std::vector<Pose2D> SemanticLocalizer::Impl::sampleRecovery(std::size_t n, const PlaceObservation* place)

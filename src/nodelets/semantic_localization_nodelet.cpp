@@ -389,6 +389,15 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
   getDouble("kld_bin_xy", &config_.kld_bin_xy);
   getDouble("kld_bin_a", &config_.kld_bin_phi);
   getDouble("resample_ess", &config_.resample_ess);
+  std::string recovery = toString(config_.recovery);
+  pnh.param<std::string>("recovery", recovery, recovery);
+  if (!parseRecoveryMode(recovery, &config_.recovery))
+  {
+    return fatal("recovery", "'" + recovery + "' is not one of none, uniform, semantic");
+  }
+  getDouble("recovery_alpha_slow", &config_.recovery_alpha_slow);
+  getDouble("recovery_alpha_fast", &config_.recovery_alpha_fast);
+  getDouble("recovery_max_fraction", &config_.recovery_max_fraction);
 
   getDouble("odom_alpha1", &config_.odom_alpha1);
   getDouble("odom_alpha2", &config_.odom_alpha2);

@@ -11,6 +11,7 @@
 #include <map>
 #include <random>
 
+#include "semantic_places/core/hmm_filter.h"
 #include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/observation_place_class.h"
 #include "semantic_places/core/scan_simulator.h"
@@ -628,4 +629,172 @@ TEST(SemanticLocalizer, KldAdaptiveSamplingRunsAndBoundsTheSetSize)
     EXPECT_LT(u.particles, 2000u);
   }
   EXPECT_NEAR(loc.meanPose().x, 5.9, 0.1);
+}
+
+// ------------------------------------------------------------------------------------------------------------------
+// The lean semantic-only step (semantic_fast_path) against MRPT's CMonteCarloLocalization2D step.
+
+namespace
+{
+/// Three class bands (x < 5 "a", 5 <= x < 10 "b", x >= 10 "c") of an all-free 20 x 10 m map with an occupied
+/// block (x 15..16, y 4..5) and an unknown block (x 17..18, y 4..5), so the occupancy prior takes three values.
+LabelledMap bandsMap()
+{
+  cv::Mat states(100, 200, CV_8UC1, cv::Scalar(static_cast<int>(CellState::FREE)));
+  // Row 0 is the top (y = 10 m): y in [4, 5) is rows 50..59.
+  states(cv::Rect(150, 50, 10, 10)).setTo(static_cast<int>(CellState::OCCUPIED));
+  states(cv::Rect(170, 50, 10, 10)).setTo(static_cast<int>(CellState::UNKNOWN));
+  cv::Mat labels(100, 200, CV_8UC1, cv::Scalar(1));
+  labels.colRange(50, 100).setTo(2);
+  labels.colRange(100, 200).setTo(3);
+  LabelledMap map;
+  std::string error;
+  EXPECT_TRUE(LabelledMap::create(states, labels, 0.1, 0.0, 0.0, 0.0, {{1, "a"}, {2, "b"}, {3, "c"}}, &map, &error))
+      << error;
+  return map;
+}
+}  // namespace
+
+TEST(SemanticLocalizerFastPath, PerParticleLogLikelihoodEqualsTheMrptPath)
+{
+  // Near-zero motion noise and no resampling: both paths keep the same particles, so the weights after one step
+  // are exp(Eq. 5 term) of the same cells; hand-computed for a cloud spread over every band and both blocks.
+  const PlaceObservationModel model = PlaceObservationModel::fromHmm(
+      []
+      {
+        HmmModel h;
+        h.classes = {"a", "b", "c"};
+        h.observation = {0.7, 0.2, 0.1, 0.25, 0.5, 0.25, 0.1, 0.3, 0.6};
+        return h;
+      }());
+  for (int label : {0, 1, 2})
+  {
+    std::vector<std::vector<double>> weights;
+    std::vector<std::vector<Pose2D>> poses;
+    for (bool fast : {false, true})
+    {
+      SemanticLocalizerConfig c;
+      c.mode = LocalizationMode::SEMANTIC;
+      c.particles = 3000;
+      c.resample_ess = 0.0;
+      c.odom_alpha1 = c.odom_alpha2 = c.odom_alpha3 = c.odom_alpha4 = 0.0;
+      c.odom_additional_std_xy = 1e-9;
+      c.odom_additional_std_phi = 1e-9;
+      c.semantic_alpha = 0.7;
+      c.semantic_fast_path = fast;
+      c.seed = 11;
+      SemanticLocalizer loc;
+      std::string error;
+      ASSERT_TRUE(loc.init(bandsMap(), model, c, &error)) << error;
+      loc.resetGaussian(Pose2D{10.0, 4.5, 0.0}, {25.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0});
+      PlaceObservation z;
+      z.label = label;
+      const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &z, 0.0, true);
+      ASSERT_TRUE(u.updated);
+      EXPECT_EQ(u.fast_path, fast);
+      EXPECT_TRUE(std::isfinite(u.log_w_avg));
+      weights.push_back(loc.particleWeights());
+      poses.push_back(loc.particlePoses());
+    }
+    ASSERT_EQ(weights[0].size(), weights[1].size());
+    // Hand-computed expected weight per particle: alpha log(eps + (1 - eps) P(z | class)) + log(max(1e-3, P(free))).
+    std::vector<double> expected(poses[0].size());
+    double sum = 0.0;
+    for (std::size_t i = 0; i < poses[0].size(); ++i)
+    {
+      const Pose2D& q = poses[0][i];
+      EXPECT_NEAR(q.x, poses[1][i].x, 1e-6);
+      EXPECT_NEAR(q.y, poses[1][i].y, 1e-6);
+      double ll;
+      if (q.x < 0.0 || q.x >= 20.0 || q.y < 0.0 || q.y >= 10.0)
+      {
+        const double mean_l = (model.confusion[label] + model.confusion[3 + label] + model.confusion[6 + label]) / 3;
+        ll = 0.7 * std::log(0.1 + 0.9 * mean_l) + std::log(1e-3);  // outside: unlabelled, P(free) 0 (floored)
+      }
+      else
+      {
+        const int cls = q.x < 5.0 ? 0 : (q.x < 10.0 ? 1 : 2);
+        ll = 0.7 * std::log(0.1 + 0.9 * model.confusion[static_cast<std::size_t>(cls * 3 + label)]);
+        const bool in_y = q.y >= 4.0 && q.y < 5.0;
+        if (in_y && q.x >= 15.0 && q.x < 16.0)
+          ll += std::log(1e-3);  // occupied: P(free) 0, floored
+        else if (in_y && q.x >= 17.0 && q.x < 18.0)
+          ll += std::log(0.5);  // unknown
+      }
+      expected[i] = std::exp(ll);
+      sum += expected[i];
+    }
+    for (std::size_t i = 0; i < expected.size(); ++i)
+    {
+      // Skip the few particles within 1e-6 m of a cell border (the two paths' increments differ by ~1e-9 m).
+      const Pose2D& q = poses[0][i];
+      const double fx = q.x * 10.0 - std::floor(q.x * 10.0);
+      const double fy = q.y * 10.0 - std::floor(q.y * 10.0);
+      if (fx < 1e-4 || fx > 1.0 - 1e-4 || fy < 1e-4 || fy > 1.0 - 1e-4)
+        continue;
+      EXPECT_NEAR(weights[0][i], expected[i] / sum, 1e-9) << "MRPT path, particle " << i;
+      EXPECT_NEAR(weights[1][i], expected[i] / sum, 1e-9) << "fast path, particle " << i;
+    }
+  }
+}
+
+TEST(SemanticLocalizerFastPath, MatchesTheClosedFormLikeTheMrptPath)
+{
+  // The two-halves check (mrpt_extension.md, section 7) through the fast path, with motion noise and resampling.
+  const LabelledMap map = twoHalves();
+  SemanticLocalizerConfig c;
+  c.mode = LocalizationMode::SEMANTIC;
+  c.particles = 10000;
+  c.resample_ess = 0.0;
+  c.semantic_fast_path = true;
+  c.seed = 7;
+  SemanticLocalizer loc;
+  std::string error;
+  ASSERT_TRUE(loc.init(map, PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+  loc.resetUniformFreeSpace();
+  const double odds = (0.1 + 0.9 * 0.8) / (0.1 + 0.9 * 0.2);
+  PlaceObservation z;
+  z.label = 0;
+  for (int k = 1; k <= 3; ++k)
+  {
+    const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &z, k, true);
+    ASSERT_TRUE(u.fast_path);
+    EXPECT_NEAR(massLeft(loc), std::pow(odds, k) / (1.0 + std::pow(odds, k)), 0.02) << "after " << k;
+  }
+}
+
+TEST(SemanticLocalizerFastPath, PredictionHasTheMrptMotionModelMoments)
+{
+  // 1 m straight ahead from (5, 5, 0): MRPT's Gaussian model gives std_xy = 0.02 + 0.1 * 1 = 0.12 m and
+  // std_theta = 0.01 + 0.05 * 1 = 0.06 rad; both paths must give these moments and the same mean, and agree.
+  std::vector<std::array<double, 9>> covs;
+  std::vector<Pose2D> means;
+  for (bool fast : {false, true})
+  {
+    SemanticLocalizerConfig c;
+    c.mode = LocalizationMode::ODOMETRY;
+    c.particles = 10000;
+    c.resample_ess = 0.0;
+    c.semantic_fast_path = fast;
+    c.odom_additional_std_xy = 0.02;
+    c.odom_additional_std_phi = 0.01;
+    SemanticLocalizer loc;
+    std::string error;
+    ASSERT_TRUE(loc.init(twoHalves(), PlaceObservationModel::symmetric({"a", "b"}, 0.8), c, &error)) << error;
+    loc.resetGaussian(Pose2D{5.0, 5.0, 0.0}, {0, 0, 0, 0, 0, 0, 0, 0, 0});
+    ASSERT_TRUE(loc.update(Pose2D{1.0, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, 0.0).updated);
+    covs.push_back(loc.covariance());
+    means.push_back(loc.meanPose());
+  }
+  for (int p = 0; p < 2; ++p)
+  {
+    EXPECT_NEAR(means[p].x, 6.0, 0.01);
+    EXPECT_NEAR(means[p].y, 5.0, 0.01);
+    EXPECT_NEAR(std::sqrt(covs[p][0]), 0.12, 0.006) << "path " << p;
+    // Lateral: MRPT's model also carries the heading noise over the travelled metre, sqrt(0.12^2 + 0.06^2).
+    EXPECT_NEAR(std::sqrt(covs[p][4]), std::hypot(0.12, 0.06), 0.006) << "path " << p;
+    EXPECT_NEAR(std::sqrt(covs[p][8]), 0.06, 0.003) << "path " << p;
+  }
+  for (std::size_t k : {0u, 4u, 8u})
+    EXPECT_NEAR(std::sqrt(covs[0][k]), std::sqrt(covs[1][k]), 0.006) << "covariance entry " << k;
 }

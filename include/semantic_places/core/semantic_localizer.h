@@ -115,6 +115,14 @@ struct SemanticLocalizerConfig
   double kld_delta = 0.01;                                    ///< KLD_delta (amcl: 1 - kld_z, kld_z 0.99)
   double resample_ess = 0.5;  ///< resample when ESS < this fraction (BETA), fixed-size filter only
 
+  /// Lean filter step for the SEMANTIC and ODOMETRY modes (fixed-size filter only): the same Gaussian odometry
+  /// model (mean and covariance from MRPT's CActionRobotMovement2D), the same per-particle log-likelihood
+  /// (CSemanticGridMap2D::logLikelihoodAt, Eq. 5), normalisation and systematic resampling when ESS < resample_ess,
+  /// without MRPT's per-particle CPose3D / sensory-frame dispatch. Statistically equivalent to the MRPT path (not
+  /// draw-for-draw: the increments come from the facade's seeded generator). Ignored in the laser modes and with
+  /// kld_adaptive. Default false (MRPT's CMonteCarloLocalization2D step).
+  bool semantic_fast_path = false;
+
   // Recovery from wrong modes: augmented MCL (Thrun et al., Probabilistic Robotics, Table 8.3; amcl's
   // recovery_alpha_slow / recovery_alpha_fast). w_avg = mean over the particles of the observation likelihood of a
   // step; w_slow += alpha_slow (w_avg - w_slow), w_fast += alpha_fast (w_avg - w_fast); after the step the set is
@@ -169,6 +177,7 @@ struct LocalizerUpdate
   bool updated = false;       ///< the filter ran (enough motion, or force)
   double seconds = 0.0;       ///< wall time of the filter step
   std::size_t particles = 0;  ///< particle count after the step
+  bool fast_path = false;     ///< the step ran the lean semantic path instead of MRPT's particle filter
   double log_w_avg = 0.0;     ///< log of the mean observation likelihood over the particles (augmented MCL's w_avg)
   std::size_t injected = 0;   ///< particles replaced by the recovery in this step
 };

@@ -213,7 +213,7 @@ install(TARGETS ${PROJECT_NAME}_localization
 # Tool and benchmark (they link only the ROS-free libraries).
 add_executable(localization_experiment src/tools/localization_experiment.cpp)
 target_link_libraries(localization_experiment ${PROJECT_NAME}_tool_common ${PROJECT_NAME}_localization
-  ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
+  ${PROJECT_NAME}_pose_clusters ${PROJECT_NAME}_core nlohmann_json::nlohmann_json)
 add_executable(bench_localization src/bench/bench_localization.cpp)
 target_link_libraries(bench_localization ${PROJECT_NAME}_localization ${PROJECT_NAME}_core)
 install(TARGETS bench_localization localization_experiment

@@ -2,7 +2,8 @@
  * @file bench_localization.cpp
  * @brief One particle-filter update (prediction + weighting + resampling) of SemanticLocalizer with 10,000
  *        particles, laser only vs semantic + laser vs semantic only, in the same process (issue 5 targets: the
- *        semantic term adds <= 10 % to the laser-only update; a semantic-only update takes <= 2 ms).
+ *        semantic term adds <= 10 % to the laser-only update; a semantic-only update takes <= 2 ms), and the
+ *        semantic-only update through the lean step (semantic_fast_path) next to MRPT's.
  *
  * Usage: bench_localization [--particles N] [--reps R] [--decimation D] [--json F]
  * The map is the built-in default generated building (60 x 40 m at 0.05 m); the scan (360 beams, 20 m) is
@@ -120,6 +121,8 @@ int main(int argc, char** argv)
                                                LocalizationMode::SEMANTIC};
   std::map<std::string, std::vector<double>> times;
   std::map<LocalizationMode, std::unique_ptr<SemanticLocalizer>> locs;
+  // The semantic-only mode once more with the lean step (semantic_fast_path) instead of MRPT's filter.
+  SemanticLocalizer fast;
   for (LocalizationMode m : modes)
   {
     SemanticLocalizerConfig cfg;
@@ -131,6 +134,15 @@ int main(int argc, char** argv)
     {
       std::fprintf(stderr, "bench_localization: %s\n", error.c_str());
       return 1;
+    }
+    if (m == LocalizationMode::SEMANTIC)
+    {
+      cfg.semantic_fast_path = true;
+      if (!fast.init(map, model, cfg, &error))
+      {
+        std::fprintf(stderr, "bench_localization: %s\n", error.c_str());
+        return 1;
+      }
     }
   }
   for (const char* set : {"global", "tracking"})
@@ -156,13 +168,23 @@ int main(int argc, char** argv)
           if (r >= 2)
             times[std::string(set) + "/prediction"].push_back(p.seconds);
         }
+        if (m == LocalizationMode::SEMANTIC)
+        {
+          if (std::strcmp(set, "global") == 0)
+            fast.resetUniformFreeSpace();
+          else
+            fast.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+          const LocalizerUpdate f = fast.update(Pose2D{0.2, 0.0, 0.0}, &scan, Pose2D{}, &z, r, true);
+          if (r >= 2)
+            times[std::string(set) + "/semantic_fast"].push_back(f.seconds);
+        }
       }
   std::printf(
       "One PF update, %zu particles, 360-beam scan (every %zu-th beam in the likelihood field), "
       "median of %d\n",
       particles, decimation, reps);
-  std::printf("%-10s %12s %16s %12s %14s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms", "sem+las/laser",
-              "no-obs update ms");
+  std::printf("%-10s %12s %16s %12s %14s %16s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms",
+              "sem+las/laser", "no-obs update ms", "semantic fast ms");
   std::string json = "{\n  \"particles\": " + std::to_string(particles) +
                      ",\n  \"decimation\": " + std::to_string(decimation) + ",\n  \"reps\": " + std::to_string(reps) +
                      ",\n  \"sets\": {";
@@ -173,12 +195,14 @@ int main(int argc, char** argv)
     const double sl = 1e3 * median(times[std::string(set) + "/semantic_laser"]);
     const double s = 1e3 * median(times[std::string(set) + "/semantic"]);
     const double p = 1e3 * median(times[std::string(set) + "/prediction"]);
-    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f\n", set, l, sl, s, sl / l, p);
-    char buf[640];
+    const double f = 1e3 * median(times[std::string(set) + "/semantic_fast"]);
+    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f %16.3f\n", set, l, sl, s, sl / l, p, f);
+    char buf[768];
     std::snprintf(buf, sizeof(buf),
                   "%s\n    \"%s\": {\"laser_ms\": %.4f, \"semantic_laser_ms\": %.4f, \"semantic_ms\": %.4f, "
-                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f}",
-                  first ? "" : ",", set, l, sl, s, sl / l, p);
+                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f, "
+                  "\"semantic_fast_ms\": %.4f}",
+                  first ? "" : ",", set, l, sl, s, sl / l, p, f);
     json += buf;
     first = false;
   }

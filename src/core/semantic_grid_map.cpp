@@ -197,6 +197,13 @@ bool CSemanticGridMap2D::worldToCell(double x, double y, int* cx, int* cy) const
   return true;
 }
 
+bool CSemanticGridMap2D::cellHasDistribution(int cx, int cy) const
+{
+  if (cx < 0 || cy < 0 || cx >= size_x_ || cy >= size_y_)
+    return false;
+  return distribution_index_[static_cast<std::size_t>(cy) * size_x_ + cx] >= 0;
+}
+
 uint8_t CSemanticGridMap2D::cellClass(int cx, int cy) const
 {
   if (cx < 0 || cy < 0 || cx >= size_x_ || cy >= size_y_)

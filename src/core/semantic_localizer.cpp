@@ -322,6 +322,12 @@ struct SemanticLocalizer::Impl
   double w_fast = 0.0;
   double last_p_inject = 0.0;
   std::vector<std::size_t> free_cells;  ///< semantic-grid cell indices with P(free) >= free_threshold
+  // Lean path tables (built by build()): per semantic-grid cell the index into classLogTerms() (K for unlabelled,
+  // LEAN_DISTRIBUTION for a distribution cell, scored through logLikelihoodAt) and the occupancy-prior term.
+  static constexpr uint8_t LEAN_DISTRIBUTION = 255;
+  std::vector<uint8_t> lean_class;
+  std::vector<double> lean_prior;
+  double lean_prior_outside = 0.0;
 
   void resetRecovery();
   /// Systematic (low-variance) resampling of the MRPT set to equal weights.
@@ -416,10 +422,27 @@ bool SemanticLocalizer::Impl::build(const OccupancyClassGrid& g, const PlaceObse
   lo.enableLikelihoodCache = true;
 
   free_cells.clear();
+  const std::size_t k = model.classes.size();
+  const bool prior = semantic->likelihoodOptions.occupancy_prior;
+  const double floor_p = std::max(config.occupancy_prior_floor, 1e-300);
+  const std::size_t cells = static_cast<std::size_t>(semantic->sizeX()) * static_cast<std::size_t>(semantic->sizeY());
+  lean_class.assign(cells, static_cast<uint8_t>(k));
+  lean_prior.assign(cells, 0.0);
+  // Outside the grid logLikelihoodAt() scores P(free) 0: the floored prior.
+  lean_prior_outside = prior ? std::log(floor_p) : 0.0;
   for (int cy = 0; cy < semantic->sizeY(); ++cy)
     for (int cx = 0; cx < semantic->sizeX(); ++cx)
-      if (semantic->cellFree(cx, cy) >= config.free_threshold)
-        free_cells.push_back(static_cast<std::size_t>(cy) * static_cast<std::size_t>(semantic->sizeX()) + cx);
+    {
+      const std::size_t i = static_cast<std::size_t>(cy) * static_cast<std::size_t>(semantic->sizeX()) + cx;
+      const float p_free = semantic->cellFree(cx, cy);
+      if (p_free >= config.free_threshold)
+        free_cells.push_back(i);
+      const uint8_t c = semantic->cellClass(cx, cy);
+      lean_class[i] = semantic->cellHasDistribution(cx, cy) ? LEAN_DISTRIBUTION : (c < k ? c : static_cast<uint8_t>(k));
+      // The same expression as CSemanticGridMap2D::logLikelihoodAt (log(1) = 0 skipped).
+      if (prior && p_free < 1.0f)
+        lean_prior[i] = std::log(std::max(floor_p, static_cast<double>(p_free)));
+    }
   maps = std::make_shared<mrpt::maps::CMultiMetricMap>();
   maps->maps.push_back(grid);
   maps->maps.push_back(semantic);
@@ -727,6 +750,14 @@ double SemanticLocalizer::Impl::leanStep(const mrpt::obs::CActionRobotMovement2D
   const double my = mean.y();
   const double mphi = mean.phi();
   std::normal_distribution<double> n01(0.0, 1.0);
+  const std::vector<double> terms = semantic->classLogTerms(z);  // K + 1 entries
+  const std::size_t k = semantic->numClasses();
+  const double x0 = semantic->xMin();
+  const double y0 = semantic->yMin();
+  const double res = semantic->resolution();
+  const double sx = semantic->sizeX();
+  const double sy = semantic->sizeY();
+  const std::size_t stride = static_cast<std::size_t>(semantic->sizeX());
   LogSumExpAccumulator prior;
   LogSumExpAccumulator posterior;
   double max_lw = -std::numeric_limits<double>::infinity();
@@ -743,9 +774,25 @@ double SemanticLocalizer::Impl::leanStep(const mrpt::obs::CActionRobotMovement2D
     const double sn = std::sin(d.phi);
     d.x += c * ix - sn * iy;
     d.y += sn * ix + c * iy;
-    d.phi = wrapAngle(d.phi + iphi);
-    // Update: the same Eq. 5 term the MRPT hook adds (the cell at the robot pose).
-    const double ll = semantic->logLikelihoodAt(z, d.x, d.y);
+    double phi = d.phi + iphi;
+    if (phi > PI)
+      phi -= 2.0 * PI;
+    else if (phi < -PI)
+      phi += 2.0 * PI;
+    d.phi = std::abs(phi) <= PI ? phi : wrapAngle(phi);
+    // Update: the same Eq. 5 term the MRPT hook adds (CSemanticGridMap2D::logLikelihoodAt at the robot pose),
+    // from the per-cell tables: class term of the cell's class + the cell's occupancy-prior term.
+    const double gx = std::floor((d.x - x0) / res);  // as worldToCell() (a division, bit-identical cells)
+    const double gy = std::floor((d.y - y0) / res);
+    double ll;
+    if (!(gx >= 0.0 && gy >= 0.0 && gx < sx && gy < sy))
+      ll = terms[k] + lean_prior_outside;
+    else
+    {
+      const std::size_t cell = static_cast<std::size_t>(gy) * stride + static_cast<std::size_t>(gx);
+      const uint8_t cls = lean_class[cell];
+      ll = cls == LEAN_DISTRIBUTION ? semantic->logLikelihoodAt(z, d.x, d.y) : terms[cls] + lean_prior[cell];
+    }
     prior.add(parts[i].log_w);
     parts[i].log_w += ll;
     posterior.add(parts[i].log_w);

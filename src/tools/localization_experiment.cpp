@@ -18,6 +18,7 @@
 #include "semantic_places/core/labelled_map.h"
 #include "semantic_places/core/place_classifier.h"
 #include "semantic_places/core/place_model.h"
+#include "semantic_places/core/pose_clusters.h"
 #include "semantic_places/core/scan_sequence.h"
 #include "semantic_places/core/semantic_localizer.h"
 #include "tool_common.h"
@@ -126,6 +127,10 @@ int main(int argc, char** argv)
   args.flag("kld", "MRPT KLD adaptive sampling (--particles is the maximum; --min-particles)");
   args.option("min-particles", "N", "KLD minimum set size", "500");
   args.option("laser-pose", "X,Y,YAW", "laser in the base frame (m, m, deg)", "0,0,0");
+  args.option("estimate", "E",
+              "pose scored: mean (of all particles) | cluster (mean of the heaviest cluster, "
+              "0.5 m x 10 deg bins, as amcl_pose and the nodelet)",
+              "mean");
   args.option("max-error", "M", "position tolerance of success", "0.5");
   args.option("max-error-deg", "DEG", "heading tolerance of success", "15");
   args.option("max-scans", "N", "use only the first N scans (0 = all)", "0");
@@ -193,6 +198,10 @@ int main(int argc, char** argv)
   if (!args.getDouble("recovery-alpha-slow", &rec_slow) || !args.getDouble("recovery-alpha-fast", &rec_fast) ||
       !args.getDouble("recovery-max-fraction", &rec_max) || !args.getInt("min-particles", &min_particles))
     return tools::EXIT_BAD_INPUT;
+  const std::string estimate = args.get("estimate");
+  if (estimate != "mean" && estimate != "cluster")
+    return bad("--estimate: unknown value '" + estimate + "' (mean, cluster)");
+  const bool use_cluster = estimate == "cluster";
   RecoveryMode recovery = RecoveryMode::NONE;
   if (!parseRecoveryMode(args.get("recovery"), &recovery))
     return bad("--recovery: unknown value '" + args.get("recovery") + "' (none, uniform, semantic)");
@@ -354,6 +363,7 @@ int main(int argc, char** argv)
   out["recovery"] = {
       {"mode", toString(recovery)}, {"alpha_slow", rec_slow}, {"alpha_fast", rec_fast}, {"max_fraction", rec_max}};
   out["kld_adaptive"] = base.kld_adaptive;
+  out["estimate"] = estimate;
   out["start"] = args.has("tracking") ? "gaussian around the true start pose" : "uniform over free space";
   out["tolerance"] = {{"xy", max_err}, {"theta_deg", max_err_deg}};
   double path_length = 0.0;
@@ -426,7 +436,13 @@ int main(int argc, char** argv)
         rr.update_seconds.push_back(up.seconds);
         particle_sum += static_cast<double>(up.particles);
         rr.injected += up.injected;
-        const Pose2D m = loc.meanPose();
+        Pose2D m = loc.meanPose();
+        if (use_cluster)
+        {
+          const auto clusters = clusterPoses(loc.particlePoses(), loc.particleWeights(), 0.5, 10.0 * PI / 180.0);
+          if (!clusters.empty())
+            m = clusters.front().mean;
+        }
         err_xy.push_back(std::hypot(m.x - (*e.pose)[0], m.y - (*e.pose)[1]));
         err_th.push_back(std::abs(wrap(m.theta - (*e.pose)[2])));
         dist_at.push_back(dist);
@@ -434,7 +450,8 @@ int main(int argc, char** argv)
           std::cerr << "u " << err_xy.size() << " t " << e.t << " truth " << (*e.pose)[0] << " " << (*e.pose)[1] << " "
                     << (*e.pose)[2] << " mean " << m.x << " " << m.y << " " << m.theta << " err " << err_xy.back()
                     << " std " << std::sqrt(loc.covariance()[0]) << " " << std::sqrt(loc.covariance()[4]) << " "
-                    << std::sqrt(loc.covariance()[8]) << " n " << up.particles << "\n";
+                    << std::sqrt(loc.covariance()[8]) << " n " << up.particles << " log_w_avg " << up.log_w_avg
+                    << " p_inject " << loc.recoveryProbability() << " injected " << up.injected << "\n";
       }
       rr.updates = err_xy.size();
       rr.distance_total = dist;

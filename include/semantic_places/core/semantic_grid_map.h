@@ -117,6 +117,14 @@ public:
    * 1 / K-weighted for unlabelled and out-of-grid cells. Returns 1 for an observation without class information.
    */
   double classLikelihood(const CObservationPlaceClass& z, int cx, int cy) const;
+  /// The class terms alpha * log(eps + (1 - eps) L(z | c)) of z for c = 0..K-1, then [K] for unlabelled and
+  /// out-of-grid cells (all 0 without class information); the table logLikelihoodAt() looks up.
+  const std::vector<double>& classLogTerms(const CObservationPlaceClass& z) const
+  {
+    return tableFor(z).log_term;
+  }
+  /// True when cell (cx, cy) holds a class distribution (setCellDistribution) rather than a single class.
+  bool cellHasDistribution(int cx, int cy) const;
   /// The full log-likelihood of z with the robot at (x, y) (what the particle filter adds), always finite.
   double logLikelihoodAt(const CObservationPlaceClass& z, double x, double y) const;
 

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 
@@ -322,11 +323,18 @@ struct SemanticLocalizer::Impl
   double w_fast = 0.0;
   double last_p_inject = 0.0;
   std::vector<std::size_t> free_cells;  ///< semantic-grid cell indices with P(free) >= free_threshold
-  // Lean path tables (built by build()): per semantic-grid cell the index into classLogTerms() (K for unlabelled,
-  // LEAN_DISTRIBUTION for a distribution cell, scored through logLikelihoodAt) and the occupancy-prior term.
-  static constexpr uint8_t LEAN_DISTRIBUTION = 255;
-  std::vector<uint8_t> lean_class;
-  std::vector<double> lean_prior;
+  // Lean path tables (built by build()), 2 bytes per semantic-grid cell to stay in cache: the index into
+  // classLogTerms() (K for unlabelled) and the index into lean_prior_values of the cell's occupancy-prior term;
+  // LEAN_EXACT in either for a cell scored through logLikelihoodAt() (a class distribution, or more than 254
+  // distinct prior values).
+  static constexpr uint8_t LEAN_EXACT = 255;
+  struct LeanCell
+  {
+    uint8_t cls;
+    uint8_t prior;
+  };
+  std::vector<LeanCell> lean_cells;
+  std::vector<double> lean_prior_values;
   double lean_prior_outside = 0.0;
 
   void resetRecovery();
@@ -426,8 +434,9 @@ bool SemanticLocalizer::Impl::build(const OccupancyClassGrid& g, const PlaceObse
   const bool prior = semantic->likelihoodOptions.occupancy_prior;
   const double floor_p = std::max(config.occupancy_prior_floor, 1e-300);
   const std::size_t cells = static_cast<std::size_t>(semantic->sizeX()) * static_cast<std::size_t>(semantic->sizeY());
-  lean_class.assign(cells, static_cast<uint8_t>(k));
-  lean_prior.assign(cells, 0.0);
+  lean_cells.assign(cells, LeanCell{static_cast<uint8_t>(k), 0});
+  lean_prior_values.assign(1, 0.0);
+  std::map<float, uint8_t> prior_index;
   // Outside the grid logLikelihoodAt() scores P(free) 0: the floored prior.
   lean_prior_outside = prior ? std::log(floor_p) : 0.0;
   for (int cy = 0; cy < semantic->sizeY(); ++cy)
@@ -438,10 +447,19 @@ bool SemanticLocalizer::Impl::build(const OccupancyClassGrid& g, const PlaceObse
       if (p_free >= config.free_threshold)
         free_cells.push_back(i);
       const uint8_t c = semantic->cellClass(cx, cy);
-      lean_class[i] = semantic->cellHasDistribution(cx, cy) ? LEAN_DISTRIBUTION : (c < k ? c : static_cast<uint8_t>(k));
+      LeanCell& lc = lean_cells[i];
+      lc.cls = semantic->cellHasDistribution(cx, cy) ? LEAN_EXACT : (c < k ? c : static_cast<uint8_t>(k));
       // The same expression as CSemanticGridMap2D::logLikelihoodAt (log(1) = 0 skipped).
       if (prior && p_free < 1.0f)
-        lean_prior[i] = std::log(std::max(floor_p, static_cast<double>(p_free)));
+      {
+        auto it = prior_index.find(p_free);
+        if (it == prior_index.end() && lean_prior_values.size() < LEAN_EXACT)
+        {
+          it = prior_index.emplace(p_free, static_cast<uint8_t>(lean_prior_values.size())).first;
+          lean_prior_values.push_back(std::log(std::max(floor_p, static_cast<double>(p_free))));
+        }
+        lc.prior = it == prior_index.end() ? LEAN_EXACT : it->second;
+      }
     }
   maps = std::make_shared<mrpt::maps::CMultiMetricMap>();
   maps->maps.push_back(grid);
@@ -758,8 +776,9 @@ double SemanticLocalizer::Impl::leanStep(const mrpt::obs::CActionRobotMovement2D
   const double sx = semantic->sizeX();
   const double sy = semantic->sizeY();
   const std::size_t stride = static_cast<std::size_t>(semantic->sizeX());
-  LogSumExpAccumulator prior;
-  LogSumExpAccumulator posterior;
+  // w_avg = sum_i w_i p(z | x_i) / sum_i w_i: the prior sum directly (log-weights are <= 0 after any
+  // normalisation or reset; exp skipped for the 0 of a resampled set), the posterior sum from the normalisation.
+  double prior_sum = 0.0;
   double max_lw = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -789,13 +808,13 @@ double SemanticLocalizer::Impl::leanStep(const mrpt::obs::CActionRobotMovement2D
       ll = terms[k] + lean_prior_outside;
     else
     {
-      const std::size_t cell = static_cast<std::size_t>(gy) * stride + static_cast<std::size_t>(gx);
-      const uint8_t cls = lean_class[cell];
-      ll = cls == LEAN_DISTRIBUTION ? semantic->logLikelihoodAt(z, d.x, d.y) : terms[cls] + lean_prior[cell];
+      const LeanCell lc = lean_cells[static_cast<std::size_t>(gy) * stride + static_cast<std::size_t>(gx)];
+      ll = (lc.cls == LEAN_EXACT || lc.prior == LEAN_EXACT) ? semantic->logLikelihoodAt(z, d.x, d.y)
+                                                            : terms[lc.cls] + lean_prior_values[lc.prior];
     }
-    prior.add(parts[i].log_w);
-    parts[i].log_w += ll;
-    posterior.add(parts[i].log_w);
+    const double lw = parts[i].log_w;
+    prior_sum += lw == 0.0 ? 1.0 : std::exp(lw);
+    parts[i].log_w = lw + ll;
     max_lw = std::max(max_lw, parts[i].log_w);
   }
   // Normalisation (max log-weight 0, as MRPT's normalizeWeights) and ESS = 1 / (N sum w^2) as a fraction.
@@ -809,9 +828,10 @@ double SemanticLocalizer::Impl::leanStep(const mrpt::obs::CActionRobotMovement2D
     sum2 += w * w;
   }
   const double ess = sum2 > 0.0 ? (sum * sum) / (sum2 * static_cast<double>(n)) : 0.0;
+  const double log_w_avg = (std::log(sum) + max_lw) - std::log(prior_sum);
   if (ess < config.resample_ess)
     resampleEqual();
-  return posterior.value() - prior.value();
+  return log_w_avg;
 }
 
 std::vector<Pose2D> SemanticLocalizer::Impl::sampleRecovery(std::size_t n, const PlaceObservation* place)

@@ -124,6 +124,7 @@ int main(int argc, char** argv)
   args.option("recovery-alpha-slow", "A", "augmented MCL long-term rate (0 = off)", "0.001");
   args.option("recovery-alpha-fast", "A", "augmented MCL short-term rate", "0.1");
   args.option("recovery-max-fraction", "F", "at most this fraction of the set replaced per update", "0.25");
+  args.flag("fast-path", "semantic / odometry modes: the lean filter step instead of MRPT's (semantic_fast_path)");
   args.flag("kld", "MRPT KLD adaptive sampling (--particles is the maximum; --min-particles)");
   args.option("min-particles", "N", "KLD minimum set size", "500");
   args.option("laser-pose", "X,Y,YAW", "laser in the base frame (m, m, deg)", "0,0,0");
@@ -333,6 +334,7 @@ int main(int argc, char** argv)
   base.recovery_alpha_fast = rec_fast;
   base.recovery_max_fraction = rec_max;
   base.kld_adaptive = args.has("kld");
+  base.semantic_fast_path = args.has("fast-path");
   base.max_particles = static_cast<std::size_t>(particles);
   base.min_particles = static_cast<std::size_t>(std::max<long long>(1, std::min(min_particles, particles)));
   if (!base.validate(&error))
@@ -364,6 +366,7 @@ int main(int argc, char** argv)
       {"mode", toString(recovery)}, {"alpha_slow", rec_slow}, {"alpha_fast", rec_fast}, {"max_fraction", rec_max}};
   out["kld_adaptive"] = base.kld_adaptive;
   out["estimate"] = estimate;
+  out["semantic_fast_path"] = base.semantic_fast_path;
   out["start"] = args.has("tracking") ? "gaussian around the true start pose" : "uniform over free space";
   out["tolerance"] = {{"xy", max_err}, {"theta_deg", max_err_deg}};
   double path_length = 0.0;

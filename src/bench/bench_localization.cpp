@@ -11,6 +11,8 @@
  * localization) and "tracking" (Gaussian, 0.3 m / 0.1 rad around the true pose). Each repetition resets the set
  * with the same seed and times one forced update; modes are interleaved. Single-threaded; steady_clock.
  */
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,6 +34,14 @@ using namespace semantic_places;
 
 namespace
 {
+/// CPU time of the calling thread (s): unlike the wall clock, not inflated while other processes hold the cores.
+double threadSeconds()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double median(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
@@ -119,7 +129,8 @@ int main(int argc, char** argv)
 
   const std::vector<LocalizationMode> modes = {LocalizationMode::LASER, LocalizationMode::SEMANTIC_LASER,
                                                LocalizationMode::SEMANTIC};
-  std::map<std::string, std::vector<double>> times;
+  std::map<std::string, std::vector<double>> times;      // wall clock (SemanticLocalizer's own timing)
+  std::map<std::string, std::vector<double>> cpu_times;  // this thread's CPU time (robust on a shared machine)
   std::map<LocalizationMode, std::unique_ptr<SemanticLocalizer>> locs;
   // The semantic-only mode once more with the lean step (semantic_fast_path) instead of MRPT's filter.
   SemanticLocalizer fast;
@@ -154,9 +165,14 @@ int main(int argc, char** argv)
           loc.resetUniformFreeSpace();
         else
           loc.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+        double cpu = threadSeconds();
         const LocalizerUpdate u = loc.update(Pose2D{0.2, 0.0, 0.0}, &scan, Pose2D{}, &z, r, true);
+        cpu = threadSeconds() - cpu;
         if (r >= 2)
+        {
           times[std::string(set) + "/" + toString(m)].push_back(u.seconds);
+          cpu_times[std::string(set) + "/" + toString(m)].push_back(cpu);
+        }
         if (m == LocalizationMode::LASER)
         {
           // MRPT's prediction + normalisation + resampling with a neutral observation: laser mode without a scan.
@@ -164,9 +180,14 @@ int main(int argc, char** argv)
             loc.resetUniformFreeSpace();
           else
             loc.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+          double cpu_p = threadSeconds();
           const LocalizerUpdate p = loc.update(Pose2D{0.2, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, r, true);
+          cpu_p = threadSeconds() - cpu_p;
           if (r >= 2)
+          {
             times[std::string(set) + "/prediction"].push_back(p.seconds);
+            cpu_times[std::string(set) + "/prediction"].push_back(cpu_p);
+          }
         }
         if (m == LocalizationMode::SEMANTIC)
         {
@@ -174,9 +195,14 @@ int main(int argc, char** argv)
             fast.resetUniformFreeSpace();
           else
             fast.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+          double cpu_f = threadSeconds();
           const LocalizerUpdate f = fast.update(Pose2D{0.2, 0.0, 0.0}, &scan, Pose2D{}, &z, r, true);
+          cpu_f = threadSeconds() - cpu_f;
           if (r >= 2)
+          {
             times[std::string(set) + "/semantic_fast"].push_back(f.seconds);
+            cpu_times[std::string(set) + "/semantic_fast"].push_back(cpu_f);
+          }
         }
       }
   std::printf(
@@ -196,6 +222,26 @@ int main(int argc, char** argv)
     const double s = 1e3 * median(times[std::string(set) + "/semantic"]);
     const double p = 1e3 * median(times[std::string(set) + "/prediction"]);
     const double f = 1e3 * median(times[std::string(set) + "/semantic_fast"]);
+    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f %16.3f\n", set, l, sl, s, sl / l, p, f);
+    char buf[768];
+    std::snprintf(buf, sizeof(buf),
+                  "%s\n    \"%s\": {\"laser_ms\": %.4f, \"semantic_laser_ms\": %.4f, \"semantic_ms\": %.4f, "
+                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f, "
+                  "\"semantic_fast_ms\": %.4f}",
+                  first ? "" : ",", set, l, sl, s, sl / l, p, f);
+    json += buf;
+    first = false;
+  }
+  json += "\n  },\n  \"cpu_sets\": {";
+  std::printf("thread CPU time (same steps):\n");
+  first = true;
+  for (const char* set : {"global", "tracking"})
+  {
+    const double l = 1e3 * median(cpu_times[std::string(set) + "/laser"]);
+    const double sl = 1e3 * median(cpu_times[std::string(set) + "/semantic_laser"]);
+    const double s = 1e3 * median(cpu_times[std::string(set) + "/semantic"]);
+    const double p = 1e3 * median(cpu_times[std::string(set) + "/prediction"]);
+    const double f = 1e3 * median(cpu_times[std::string(set) + "/semantic_fast"]);
     std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f %16.3f\n", set, l, sl, s, sl / l, p, f);
     char buf[768];
     std::snprintf(buf, sizeof(buf),

@@ -334,6 +334,10 @@ struct SemanticLocalizer::Impl
     uint8_t prior;
   };
   std::vector<LeanCell> lean_cells;
+  // Scratch buffers of resampleEqual(), kept between steps (a 10,000-particle set would otherwise map and unmap
+  // ~320 kB per step: page faults measured at a quarter of the lean step's time).
+  std::vector<double> scratch_cdf;
+  std::vector<mrpt::math::TPose2D> scratch_poses;
   std::vector<double> lean_prior_values;
   double lean_prior_outside = 0.0;
 
@@ -719,7 +723,8 @@ void SemanticLocalizer::Impl::resampleEqual()
   double max_lw = -std::numeric_limits<double>::infinity();
   for (const auto& p : parts)
     max_lw = std::max(max_lw, p.log_w);
-  std::vector<double> cdf(n);
+  std::vector<double>& cdf = scratch_cdf;
+  cdf.resize(n);
   double sum = 0.0;
   for (std::size_t i = 0; i < n; ++i)
   {
@@ -730,7 +735,8 @@ void SemanticLocalizer::Impl::resampleEqual()
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double step = sum / static_cast<double>(n);
   double r = u01(rng) * step;
-  std::vector<mrpt::math::TPose2D> next(n);
+  std::vector<mrpt::math::TPose2D>& next = scratch_poses;
+  next.resize(n);
   std::size_t j = 0;
   for (std::size_t i = 0; i < n; ++i, r += step)
   {

@@ -334,12 +334,11 @@ struct SemanticLocalizer::Impl
     uint8_t prior;
   };
   std::vector<LeanCell> lean_cells;
-  // Scratch buffers of resampleEqual(), kept between steps (a 10,000-particle set would otherwise map and unmap
-  // ~320 kB per step: page faults measured at a quarter of the lean step's time).
-  std::vector<double> scratch_cdf;
-  std::vector<mrpt::math::TPose2D> scratch_poses;
   std::vector<double> lean_prior_values;
   double lean_prior_outside = 0.0;
+  // Scratch buffers of resampleEqual(), kept between steps (no ~320 kB allocation per 10,000-particle resampling).
+  std::vector<double> scratch_cdf;
+  std::vector<mrpt::math::TPose2D> scratch_poses;
 
   void resetRecovery();
   /// Systematic (low-variance) resampling of the MRPT set to equal weights.

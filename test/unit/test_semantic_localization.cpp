@@ -798,3 +798,51 @@ TEST(SemanticLocalizerFastPath, PredictionHasTheMrptMotionModelMoments)
   for (std::size_t k : {0u, 4u, 8u})
     EXPECT_NEAR(std::sqrt(covs[0][k]), std::sqrt(covs[1][k]), 0.006) << "covariance entry " << k;
 }
+
+TEST(SemanticLocalizerFastPath, GradedOccupancyPriorMatchesTheMrptPath)
+{
+  // A ROS-style grid with every occupancy value 0..100 and -1 (102 distinct priors) and three classes: the lean
+  // step's per-cell tables must give the MRPT path's weights particle by particle.
+  OccupancyClassGrid g;
+  g.width = 120;
+  g.height = 40;
+  g.resolution = 0.25;
+  g.classes = {{1, "a"}, {2, "b"}, {3, "c"}};
+  g.occupancy.resize(static_cast<std::size_t>(g.width * g.height));
+  g.class_ids.resize(g.occupancy.size());
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x)
+    {
+      const std::size_t i = static_cast<std::size_t>(y * g.width + x);
+      g.occupancy[i] = static_cast<int8_t>((x + 7 * y) % 102 - 1);  // -1 .. 100
+      g.class_ids[i] = static_cast<uint8_t>(x % 4);                 // 0 (unlabelled), 1, 2, 3
+    }
+  std::vector<std::vector<double>> weights;
+  for (bool fast : {false, true})
+  {
+    SemanticLocalizerConfig c;
+    c.mode = LocalizationMode::SEMANTIC;
+    c.particles = 4000;
+    c.resample_ess = 0.0;
+    c.odom_alpha1 = c.odom_alpha2 = c.odom_alpha3 = c.odom_alpha4 = 0.0;
+    c.odom_additional_std_xy = 1e-9;
+    c.odom_additional_std_phi = 1e-9;
+    c.semantic_fast_path = fast;
+    c.seed = 5;
+    SemanticLocalizer loc;
+    std::string error;
+    ASSERT_TRUE(loc.init(g, PlaceObservationModel::symmetric({"a", "b", "c"}, 0.7), c, &error)) << error;
+    loc.resetGaussian(Pose2D{15.0, 5.0, 0.0}, {30.0, 0, 0, 0, 10.0, 0, 0, 0, 1.0});
+    PlaceObservation z;
+    z.probabilities = {0.2, 0.5, 0.3};  // soft observation
+    const LocalizerUpdate u = loc.update(Pose2D{}, nullptr, Pose2D{}, &z, 0.0, true);
+    ASSERT_TRUE(std::isfinite(u.log_w_avg));
+    weights.push_back(loc.particleWeights());
+  }
+  ASSERT_EQ(weights[0].size(), weights[1].size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < weights[0].size(); ++i)
+    differ += std::abs(weights[0][i] - weights[1][i]) > 1e-9 ? 1 : 0;
+  // Only particles within ~1e-9 m of a cell border may fall into another cell in one of the paths.
+  EXPECT_LE(differ, 2u);
+}

@@ -2,7 +2,8 @@
  * @file bench_localization.cpp
  * @brief One particle-filter update (prediction + weighting + resampling) of SemanticLocalizer with 10,000
  *        particles, laser only vs semantic + laser vs semantic only, in the same process (issue 5 targets: the
- *        semantic term adds <= 10 % to the laser-only update; a semantic-only update takes <= 2 ms).
+ *        semantic term adds <= 10 % to the laser-only update; a semantic-only update takes <= 2 ms), and the
+ *        semantic-only update through the lean step (semantic_fast_path) next to MRPT's.
  *
  * Usage: bench_localization [--particles N] [--reps R] [--decimation D] [--json F]
  * The map is the built-in default generated building (60 x 40 m at 0.05 m); the scan (360 beams, 20 m) is
@@ -10,6 +11,8 @@
  * localization) and "tracking" (Gaussian, 0.3 m / 0.1 rad around the true pose). Each repetition resets the set
  * with the same seed and times one forced update; modes are interleaved. Single-threaded; steady_clock.
  */
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -31,6 +34,14 @@ using namespace semantic_places;
 
 namespace
 {
+/// CPU time of the calling thread (s): unlike the wall clock, not inflated while other processes hold the cores.
+double threadSeconds()
+{
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double median(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
@@ -118,8 +129,11 @@ int main(int argc, char** argv)
 
   const std::vector<LocalizationMode> modes = {LocalizationMode::LASER, LocalizationMode::SEMANTIC_LASER,
                                                LocalizationMode::SEMANTIC};
-  std::map<std::string, std::vector<double>> times;
+  std::map<std::string, std::vector<double>> times;      // wall clock (SemanticLocalizer's own timing)
+  std::map<std::string, std::vector<double>> cpu_times;  // this thread's CPU time (robust on a shared machine)
   std::map<LocalizationMode, std::unique_ptr<SemanticLocalizer>> locs;
+  // The semantic-only mode once more with the lean step (semantic_fast_path) instead of MRPT's filter.
+  SemanticLocalizer fast;
   for (LocalizationMode m : modes)
   {
     SemanticLocalizerConfig cfg;
@@ -132,6 +146,15 @@ int main(int argc, char** argv)
       std::fprintf(stderr, "bench_localization: %s\n", error.c_str());
       return 1;
     }
+    if (m == LocalizationMode::SEMANTIC)
+    {
+      cfg.semantic_fast_path = true;
+      if (!fast.init(map, model, cfg, &error))
+      {
+        std::fprintf(stderr, "bench_localization: %s\n", error.c_str());
+        return 1;
+      }
+    }
   }
   for (const char* set : {"global", "tracking"})
     for (int r = 0; r < reps + 2; ++r)  // two warm-up repetitions
@@ -142,9 +165,14 @@ int main(int argc, char** argv)
           loc.resetUniformFreeSpace();
         else
           loc.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+        double cpu = threadSeconds();
         const LocalizerUpdate u = loc.update(Pose2D{0.2, 0.0, 0.0}, &scan, Pose2D{}, &z, r, true);
+        cpu = threadSeconds() - cpu;
         if (r >= 2)
+        {
           times[std::string(set) + "/" + toString(m)].push_back(u.seconds);
+          cpu_times[std::string(set) + "/" + toString(m)].push_back(cpu);
+        }
         if (m == LocalizationMode::LASER)
         {
           // MRPT's prediction + normalisation + resampling with a neutral observation: laser mode without a scan.
@@ -152,17 +180,37 @@ int main(int argc, char** argv)
             loc.resetUniformFreeSpace();
           else
             loc.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+          double cpu_p = threadSeconds();
           const LocalizerUpdate p = loc.update(Pose2D{0.2, 0.0, 0.0}, nullptr, Pose2D{}, nullptr, r, true);
+          cpu_p = threadSeconds() - cpu_p;
           if (r >= 2)
+          {
             times[std::string(set) + "/prediction"].push_back(p.seconds);
+            cpu_times[std::string(set) + "/prediction"].push_back(cpu_p);
+          }
+        }
+        if (m == LocalizationMode::SEMANTIC)
+        {
+          if (std::strcmp(set, "global") == 0)
+            fast.resetUniformFreeSpace();
+          else
+            fast.resetGaussian(Pose2D{tx, ty, tt}, {0.09, 0, 0, 0, 0.09, 0, 0, 0, 0.01});
+          double cpu_f = threadSeconds();
+          const LocalizerUpdate f = fast.update(Pose2D{0.2, 0.0, 0.0}, &scan, Pose2D{}, &z, r, true);
+          cpu_f = threadSeconds() - cpu_f;
+          if (r >= 2)
+          {
+            times[std::string(set) + "/semantic_fast"].push_back(f.seconds);
+            cpu_times[std::string(set) + "/semantic_fast"].push_back(cpu_f);
+          }
         }
       }
   std::printf(
       "One PF update, %zu particles, 360-beam scan (every %zu-th beam in the likelihood field), "
       "median of %d\n",
       particles, decimation, reps);
-  std::printf("%-10s %12s %16s %12s %14s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms", "sem+las/laser",
-              "no-obs update ms");
+  std::printf("%-10s %12s %16s %12s %14s %16s %16s\n", "set", "laser ms", "semantic+laser", "semantic ms",
+              "sem+las/laser", "no-obs update ms", "semantic fast ms");
   std::string json = "{\n  \"particles\": " + std::to_string(particles) +
                      ",\n  \"decimation\": " + std::to_string(decimation) + ",\n  \"reps\": " + std::to_string(reps) +
                      ",\n  \"sets\": {";
@@ -173,12 +221,34 @@ int main(int argc, char** argv)
     const double sl = 1e3 * median(times[std::string(set) + "/semantic_laser"]);
     const double s = 1e3 * median(times[std::string(set) + "/semantic"]);
     const double p = 1e3 * median(times[std::string(set) + "/prediction"]);
-    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f\n", set, l, sl, s, sl / l, p);
-    char buf[640];
+    const double f = 1e3 * median(times[std::string(set) + "/semantic_fast"]);
+    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f %16.3f\n", set, l, sl, s, sl / l, p, f);
+    char buf[768];
     std::snprintf(buf, sizeof(buf),
                   "%s\n    \"%s\": {\"laser_ms\": %.4f, \"semantic_laser_ms\": %.4f, \"semantic_ms\": %.4f, "
-                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f}",
-                  first ? "" : ",", set, l, sl, s, sl / l, p);
+                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f, "
+                  "\"semantic_fast_ms\": %.4f}",
+                  first ? "" : ",", set, l, sl, s, sl / l, p, f);
+    json += buf;
+    first = false;
+  }
+  json += "\n  },\n  \"cpu_sets\": {";
+  std::printf("thread CPU time (same steps):\n");
+  first = true;
+  for (const char* set : {"global", "tracking"})
+  {
+    const double l = 1e3 * median(cpu_times[std::string(set) + "/laser"]);
+    const double sl = 1e3 * median(cpu_times[std::string(set) + "/semantic_laser"]);
+    const double s = 1e3 * median(cpu_times[std::string(set) + "/semantic"]);
+    const double p = 1e3 * median(cpu_times[std::string(set) + "/prediction"]);
+    const double f = 1e3 * median(cpu_times[std::string(set) + "/semantic_fast"]);
+    std::printf("%-10s %12.3f %16.3f %12.3f %14.3f %16.3f %16.3f\n", set, l, sl, s, sl / l, p, f);
+    char buf[768];
+    std::snprintf(buf, sizeof(buf),
+                  "%s\n    \"%s\": {\"laser_ms\": %.4f, \"semantic_laser_ms\": %.4f, \"semantic_ms\": %.4f, "
+                  "\"ratio_semantic_laser_to_laser\": %.4f, \"no_observation_ms\": %.4f, "
+                  "\"semantic_fast_ms\": %.4f}",
+                  first ? "" : ",", set, l, sl, s, sl / l, p, f);
     json += buf;
     first = false;
   }

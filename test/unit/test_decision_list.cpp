@@ -398,8 +398,22 @@ TEST(DecisionList, ClassifiesFiveStagesOfFiveHundredStumpsQuickly)
   }
   const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() / 5000;
   std::printf("probabilities + classify of a 5 x 500 stump list: %.2f us per scan (checksum %g)\n", us, checksum);
-  // Generous bound for loaded or unoptimised builds; the target is <= 10 us in a release build.
-  EXPECT_LT(us, 100.0);
+  // Generous bound for loaded or unoptimised builds; the target is <= 10 us in a release build. Under ASan/UBSan
+  // (`make sanitize`, -O1 and a check on every access) the same loop runs about 10x slower, and on a loaded 2-core
+  // machine it measured 100-164 us: there the bound only catches a pathological slowdown, speed is the release
+  // build's test.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr double bound_us = 1000.0;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(undefined_behavior_sanitizer)
+  constexpr double bound_us = 1000.0;
+#else
+  constexpr double bound_us = 100.0;
+#endif
+#else
+  constexpr double bound_us = 100.0;
+#endif
+  EXPECT_LT(us, bound_us);
 }
 
 }  // namespace

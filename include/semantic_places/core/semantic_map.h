@@ -16,7 +16,8 @@
  *    corridor gets (c, 0, 1 - c) for class corridor and (0, c, 1 - c) for every other class; a room (0, c, 1 - c)
  *    for corridor. Applied only to rooms with at least one observation, so that a room never observed keeps
  *    m_uh = 1 for every class.
- * A room's state per class is objects (+) place (+) corridor under the chosen rule (Eq. 5-9 or Yager).
+ * A room's state per class is objects (+) place (+) corridor (+) absence (absence_weight > 0, our addition) under
+ * the chosen rule (Eq. 5-9 or Yager).
  *
  * Grids: the room-id image follows the image convention of room_segmentation.h (row 0 at the top); the layers are
  * in nav_msgs/OccupancyGrid order (row 0 at the bottom, y increasing), int8 round(100 p), -1 outside every room.
@@ -125,7 +126,7 @@ struct RoomState
   std::vector<BinaryMass> absence;       ///< per class: evidence from absent objects (absence_weight > 0)
   double coverage = 0.0;                 ///< fraction of the room's cells inside a camera view so far (addCameraView())
   std::vector<std::string> fused_types;  ///< object types with an instance fused into the room
-  std::vector<BinaryMass> total;         ///< per class: objects (+) place (+) corridor
+  std::vector<BinaryMass> total;         ///< per class: objects (+) place (+) corridor (+) absence
   std::vector<double> conflict;          ///< per class: largest conflict K of any combination so far
   int label = -1;                        ///< decided class index, -1 unknown
   double label_score = 0.0;              ///< the decision's value (Bel, BetP or full-frame BetP)

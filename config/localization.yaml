@@ -22,6 +22,9 @@ place_input: label
 # A filter step fuses the newest place classification only when its stamp is at most this far from the scan's.
 # Unit: s. Finite and > 0. Default: 0.5
 place_max_age: 0.5
+# Where the class of each map cell comes from: map (the labelled map's labels section) or fusion (the rooms fused by
+# semantic_places/SemanticFusion, subscribed on `semantic_grid`; rooms never observed are uniform). Default: map
+semantic_source: map
 
 # The pose reported on amcl_pose and used for map -> odom: cluster (amcl: the weighted mean of the heaviest cluster
 # of particles, bins of cluster_xy x cluster_xy x cluster_a that touch form a cluster; stays on one mode of a

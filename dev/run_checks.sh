@@ -3,8 +3,8 @@
 #  - catkin_lint -W2 --strict
 #  - clang-format-14 --dry-run --Werror on every C++ file
 #  - the core libraries are free of ROS: no ROS header in include/semantic_places/core or src/core, and none of the
-#    built ROS-free libraries (core, doors, fusion, localization, pose_clusters, segmentation, vision) links a ROS
-#    library (debian_ros_notes.md, section 4).
+#    built ROS-free libraries (core, doors, fused_grid, fusion, localization, polygon_labels, pose_clusters,
+#    segmentation, time_jumps, vision) links a ROS library (debian_ros_notes.md, section 4).
 set -uo pipefail
 out=${1:?usage: run_checks.sh RESULT_DIR}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -55,7 +55,7 @@ pattern='#include *[<"](ros|nodelet|pluginlib|tf2_ros|rosbag|image_transport|cv_
 (cd "$root" && grep -rnE "$pattern" include/semantic_places/core src/core) >"$tmp/core" 2>&1
 if [ -s "$tmp/core" ]; then failed=1; else failed=0; fi
 # Every ROS-free library of the core (one per area: its sources are in src/core, its headers in core/).
-for name in core doors fusion localization pose_clusters segmentation vision; do
+for name in core doors fused_grid fusion localization polygon_labels pose_clusters segmentation time_jumps vision; do
   lib="$ws/devel/lib/libsemantic_places_$name.so"
   if [ -f "$lib" ]; then
     ldd "$lib" | grep -iE 'ros|catkin|console_bridge' | sed "s|^|$lib: |" >>"$tmp/core" && failed=1

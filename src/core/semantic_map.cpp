@@ -637,7 +637,7 @@ DirtyRect SemanticMap::addCameraView(double x, double y, double yaw, double hfov
   return paintRoom(room);
 }
 
-DirtyRect SemanticMap::addPlace(const PlaceObservation& o)
+DirtyRect SemanticMap::addPlace(const PlaceEvidence& o)
 {
   if (o.classes.empty() || o.classes.size() != o.probabilities.size() || !std::isfinite(o.x) || !std::isfinite(o.y))
   {

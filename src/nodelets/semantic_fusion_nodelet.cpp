@@ -712,7 +712,7 @@ void SemanticFusionNodelet::placeCallback(const PlaceClassification::ConstPtr& m
   {
     return;
   }
-  PlaceObservation o;
+  PlaceEvidence o;
   o.x = t.transform.translation.x;
   o.y = t.transform.translation.y;
   o.classes = msg->class_names;

@@ -59,7 +59,7 @@ public:
     std::string why;
     if (classifier_->classify(s.scan, &est, &why))
     {
-      sp::PlaceObservation p;
+      sp::PlaceEvidence p;
       p.x = s.truth.x;
       p.y = s.truth.y;
       p.classes = classifier_->classes();

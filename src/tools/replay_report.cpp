@@ -947,7 +947,7 @@ int main(int argc, char** argv)
         {
           ++votes[id][steps[i].filtered];
         }
-        semantic_places::PlaceObservation p;
+        semantic_places::PlaceEvidence p;
         p.x = (*map_pose[i])[0];
         p.y = (*map_pose[i])[1];
         p.classes = classes;

@@ -175,7 +175,7 @@ TEST(SemanticMap, IgnoresLowScoresAndUnknownTypes)
 TEST(SemanticMap, PlaceEvidenceIsTheDiscountedMeanOfTheScans)
 {
   SemanticMap m = makeMap();
-  semantic_places::PlaceObservation p;
+  semantic_places::PlaceEvidence p;
   p.x = 7.0;
   p.y = 2.0;
   p.classes = {"corridor", "doorway", "room"};
@@ -211,7 +211,7 @@ TEST(SemanticMap, CorridorRulesApplyToObservedRoomsOnly)
   {
     expectMass(t, 0.0, 0.0, 1.0, 0.0);  // never observed
   }
-  semantic_places::PlaceObservation p;
+  semantic_places::PlaceEvidence p;
   p.x = 7.0;
   p.y = 2.0;
   p.classes = {"corridor", "room"};
@@ -289,7 +289,7 @@ TEST(SemanticMap, SurvivesASaveAndLoad)
   m.addObject(seen("monitor", 2.0, 4.0, 1.0, 3.0));
   m.addObject(seen("monitor", 2.0, 4.0, 1.0, 3.0));
   m.addObject(seen("sink", 7.0, 4.0, 4.0, 4.0));  // one sighting only: stored, not fused
-  semantic_places::PlaceObservation p;
+  semantic_places::PlaceEvidence p;
   p.x = 7.0;
   p.y = 2.0;
   p.classes = {"corridor", "room"};

@@ -92,8 +92,9 @@ struct ObjectObservation
   double sensor_y = 0.0;
 };
 
-/// The place classifier's output at a robot position.
-struct PlaceObservation
+/// The place classifier's output at a robot position, as fusion evidence. (Not semantic_localizer.h's
+/// PlaceObservation: both libraries are loaded into one manager, so the names must differ.)
+struct PlaceEvidence
 {
   double x = 0.0;  ///< m, robot position in the map frame
   double y = 0.0;
@@ -204,7 +205,7 @@ public:
   /// Adds one detection; returns the layer cells that changed (empty unless an instance was fused).
   DirtyRect addObject(const ObjectObservation& observation);
   /// Adds one classifier output; returns the layer cells that changed.
-  DirtyRect addPlace(const PlaceObservation& observation);
+  DirtyRect addPlace(const PlaceEvidence& observation);
   /**
    * Marks the cells of the camera's room inside its horizontal field of view hfov (rad) between min_range and
    * max_range (m) from (x, y) looking along yaw (map frame), rays stopping where the room ends; updates the room's

@@ -26,6 +26,14 @@ place_max_age: 0.5
 # semantic_places/SemanticFusion, subscribed on `semantic_grid`; rooms never observed are uniform). Default: map
 semantic_source: map
 
+# Time going backwards (a bag loop, a clock reset): a scan stamp older than the newest by more than
+# time_jump_tolerance is a jump back; the map is kept and the particles are redrawn per time_jump_reset
+# (initial_pose | last_estimate | global). A scan or place more than max_future ahead of ROS time is skipped.
+# Unit: s, s. Finite and > 0. Defaults: 1.0, 10.0, initial_pose
+time_jump_tolerance: 1.0
+max_future: 10.0
+time_jump_reset: initial_pose
+
 # The pose reported on amcl_pose and used for map -> odom: cluster (amcl: the weighted mean of the heaviest cluster
 # of particles, bins of cluster_xy x cluster_xy x cluster_a that touch form a cluster; stays on one mode of a
 # multimodal cloud) or mean (of all particles). Default: cluster

@@ -51,3 +51,13 @@ max_delay: 0.2
 path_max_points: 5000
 # Unit: m. Finite and >= 0. Default: 0.1
 path_spacing: 0.1
+
+# Time going backwards (a bag loop, a clock reset): a scan/features stamp older than the newest by more than
+# time_jump_tolerance resets the HMM to its prior; one more than max_future ahead of ROS time is skipped.
+# Unit: s, s. Finite and > 0. Defaults: 1.0, 10.0
+time_jump_tolerance: 1.0
+max_future: 10.0
+# The first update after start or a jump waits up to tf_timeout for its odom tf (in [0, 1]); an odom tf older than
+# tf_max_age counts as missing (one MOVE step, counted). Unit: s, s. Defaults: 0.1, 0.5
+tf_timeout: 0.1
+tf_max_age: 0.5

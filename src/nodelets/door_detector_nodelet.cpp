@@ -30,6 +30,7 @@
 
 #include "semantic_places/core/door_detector.h"
 #include "semantic_places/ros/door_conversions.h"
+#include "semantic_places/ros/tf_wait.h"
 
 namespace semantic_places
 {
@@ -298,7 +299,7 @@ void DoorDetectorNodelet::process(const std_msgs::Header& header, const CloudVie
     try
     {
       const geometry_msgs::TransformStamped t =
-          tf_buffer_->lookupTransform(map_frame_, header.frame_id, header.stamp, ros::Duration(tf_timeout_));
+          lookupTransformBounded(*tf_buffer_, map_frame_, header.frame_id, header.stamp, tf_timeout_);
       T.translation() =
           Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
       T.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x, t.transform.rotation.y,

@@ -14,6 +14,7 @@
 #include <ros/ros.h>
 #include <semantic_places/ObjectDetections.h>
 #include <semantic_places/core/object_detector.h>
+#include <semantic_places/ros/tf_wait.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/image_encodings.h>
 #include <tf2/exceptions.h>
@@ -354,8 +355,7 @@ void ObjectDetectorNodelet::imageCb(const sensor_msgs::ImageConstPtr& msg)
   {
     try
     {
-      to_map =
-          tf_buffer_->lookupTransform(map_frame_, msg->header.frame_id, msg->header.stamp, ros::Duration(tf_timeout_));
+      to_map = lookupTransformBounded(*tf_buffer_, map_frame_, msg->header.frame_id, msg->header.stamp, tf_timeout_);
       have_tf = true;
       out.position_frame = map_frame_;
     }

@@ -24,6 +24,7 @@
 #include <semantic_places/core/room_segmentation.h>
 #include <semantic_places/core/semantic_map.h>
 #include <semantic_places/core/time_jump_detector.h>
+#include <semantic_places/ros/tf_wait.h>
 #include <semantic_places/ros/time_jumps.h>
 #include <std_msgs/ColorRGBA.h>
 #include <tf2/LinearMath/Matrix3x3.h>
@@ -532,17 +533,8 @@ bool SemanticFusionNodelet::lookup(const std::string& frame, const ros::Time& st
 {
   try
   {
-    // Wait ~tf_timeout in ROS time, and at most as long in wall time: a ros::Duration timeout alone never ends once a
-    // simulated clock stops (bag paused or ended), and the blocked callback would hold this nodelet's queue,
-    // services included (found by test/rostest/soak.test).
-    const ros::Time until = ros::Time::now() + ros::Duration(tf_timeout_);
-    const ros::WallTime wall_until = ros::WallTime::now() + ros::WallDuration(tf_timeout_);
-    while (!tf_buffer_->canTransform(map_frame_, frame, stamp) && ros::Time::now() < until &&
-           ros::WallTime::now() < wall_until)
-    {
-      ros::WallDuration(0.001).sleep();
-    }
-    *t = tf_buffer_->lookupTransform(map_frame_, frame, stamp);
+    // Bounded in wall time too: a stopped simulated clock must not block this nodelet's queue (tf_wait.h).
+    *t = lookupTransformBounded(*tf_buffer_, map_frame_, frame, stamp, tf_timeout_);
     return true;
   }
   catch (const tf2::TransformException& e)

@@ -40,9 +40,15 @@
   <!-- One manager for everything (or the camera driver's: start_manager:=false manager:=<its name>). -->
   <arg name="manager" default="semantic_places_manager"/>
   <arg name="start_manager" default="true"/>
+  <!-- Worker threads of the manager started here: one per nodelet, so that a nodelet busy with a flooded or
+       blocked input cannot starve the others (nodelet's default is the number of cores; found by faults_input.test:
+       a /place flood held both threads of a 2-core machine and /features fell from 30 to 4 messages in 3 s). -->
+  <arg name="num_worker_threads" default="6"/>
   <arg name="use_rviz" default="false"/>
 
-  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen">
+    <param name="num_worker_threads" value="$(arg num_worker_threads)"/>
+  </node>
 
   <include if="$(arg classifier)" file="$(find semantic_places)/launch/place_classification.launch">
     <arg name="scan" value="$(arg scan)"/>

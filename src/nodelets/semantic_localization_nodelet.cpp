@@ -225,7 +225,9 @@ private:
   std::size_t scans_ = 0;
   std::size_t steps_ = 0;
   std::size_t steps_with_place_ = 0;
-  std::size_t scans_dropped_ = 0;  ///< by the tf MessageFilter
+  std::size_t scans_dropped_ = 0;       ///< by the tf MessageFilter
+  std::size_t scans_out_of_order_ = 0;  ///< older than the last scan used (released late by the MessageFilter)
+  ros::Time last_scan_stamp_;           ///< of the last scan used; valid while have_odom_
   std::size_t scans_no_laser_tf_ = 0;
   std::size_t places_refused_ = 0;
   std::size_t initial_poses_refused_ = 0;
@@ -956,6 +958,17 @@ void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr&
                           base_frame_.c_str(), e.what());
     return;
   }
+  // The tf MessageFilter releases a scan as soon as its transform is there: after a tf gap the first new scan can
+  // pass before the older ones queued during the gap (found by time_faults.test). A filter step on an older scan
+  // would run the odometry backwards and publish an amcl_pose older than the last one: skipped, as out of order.
+  if (have_odom_ && msg->header.stamp < last_scan_stamp_)
+  {
+    ++scans_out_of_order_;
+    NODELET_WARN_THROTTLE(10.0, "scan stamped %.3f s is older than the last scan used (%.3f s): skipped (%zu so far)",
+                          msg->header.stamp.toSec(), last_scan_stamp_.toSec(), scans_out_of_order_);
+    return;
+  }
+  last_scan_stamp_ = msg->header.stamp;
   // The odometry increment in the robot frame of the previous scan: (-) odom_{t-1} (+) odom_t.
   const Pose2D increment = have_odom_ ? compose(inverse(last_odom_), odom) : Pose2D{};
   last_odom_ = odom;
@@ -1209,6 +1222,7 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   stat.add("median update time, all steps (ms)", percentile(step_ms_, 0.5));
   stat.add("p90 update time, all steps (ms)", percentile(step_ms_, 0.9));
   stat.add("scans dropped without tf (total)", scans_dropped_ + scans_no_laser_tf_);
+  stat.add("scans out of order (total)", scans_out_of_order_);
   stat.add("place messages refused (total)", places_refused_);
   stat.add("initial poses refused (total)", initial_poses_refused_);
   stat.add("filter failures (total)", filter_errors_);

@@ -100,7 +100,7 @@ TEST(TimeFaults, FutureStampsTfGapsAndLoopedStampsAreHandledWithoutRestart)
   ros::NodeHandle pnh("~");
   std::string bag_path;
   ASSERT_TRUE(pnh.getParam("bag", bag_path)) << "~bag is required";
-  const double rate = 1.0, play_s = 14.0, gap_from = 6.0, gap_to = 7.5, future_at = 3.0;
+  const double rate = 1.0, play_s = 24.0, gap_from = 6.0, gap_to = 7.5, future_at = 3.0;
 
   struct Item
   {

@@ -62,7 +62,10 @@ test: deps build
 	mkdir -p $(WS)/ros_home/log
 	-bash dev/run_checks.sh $(WS)/build/test_results/static_checks
 	-bash dev/check_install.sh $(WS)/build/test_results/static_checks
-	$(SETUP) && $(TEST_ENV) $(CATKIN) run_tests -j1
+	@# --force-cmake: catkin caches the devel environment of the configure in build/catkin_generated/setup_cached.sh
+	@# as a diff against the environment cmake ran in; configured without the devel setup sourced (a fresh clone),
+	@# it exports PYTHONPATH='' to every test and the Python rostests cannot import the package's own messages.
+	$(SETUP) && $(TEST_ENV) $(CATKIN) --force-cmake run_tests -j1
 	$(MAKE) --no-print-directory fuzz || bash dev/junit_fail.sh fuzz $(WS)/build/test_results/fuzz \
 	  "make fuzz failed to build or run (see its log above)"
 	$(MAKE) --no-print-directory sanitize || bash dev/junit_fail.sh sanitize $(WS)/build/test_results/sanitize \

@@ -12,7 +12,8 @@ mkdir -p "$out"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 failed=0
-{
+# A subshell, so that a failing step's exit still lets this script write the JUnit result below.
+(
   echo "== catkin_make install"
   catkin_make -C "$ws" install -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
     -DPython3_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON -j2 >/dev/null || exit 10
@@ -22,11 +23,11 @@ failed=0
     pkg=\$(rospack find semantic_places)
     echo \"package found at \$pkg\"
     case \"\$pkg\" in '$ws/install'/*) ;; *) echo 'not the install space'; exit 11;; esac
-    export ROS_MASTER_URI=http://127.0.0.1:$port ROS_HOME='$ws/ros_home/install_check' \
+    export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOME='$ws/ros_home/install_check' \
            ROS_LOG_DIR='$ws/ros_home/install_check/log'
     timeout 120 roslaunch -p $port semantic_places demo.launch rate:=8 2>&1 | grep -a -e 'raw .* -> filtered' -e ERROR -e FATAL
   " || exit 12
-} >"$log" 2>&1
+) >"$log" 2>&1
 rc=$?
 grep -q -a 'raw .* % -> filtered .* %' "$log" || failed=1
 [ $rc -eq 0 ] || failed=1

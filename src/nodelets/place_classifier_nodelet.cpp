@@ -18,6 +18,7 @@
 #include <semantic_places/core/place_classifier.h>
 #include <semantic_places/core/time_jump_detector.h>
 #include <semantic_places/ros/scan_conversion.h>
+#include <semantic_places/ros/tf_wait.h>
 #include <semantic_places/ros/time_jumps.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/ColorRGBA.h>
@@ -535,12 +536,20 @@ bool PlaceClassifierNodelet::poseAt(const ros::Time& stamp, double* x, double* y
     {
       // The first update after start or a jump back waits for its tf (the buffer is empty or was just cleared), so
       // that every run starts alike; later ones never wait for a tf that is missing altogether.
-      if (first_of_run && tf_timeout_ > 0.0 &&
-          tf_buffer_->canTransform(odom_frame_, base_frame_, stamp, ros::Duration(tf_timeout_)))
+      // Bounded in wall time too (tf_wait.h): a paused simulated clock must not block this nodelet's queue.
+      bool waited = false;
+      if (first_of_run && tf_timeout_ > 0.0)
       {
-        t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, stamp);
+        try
+        {
+          t = lookupTransformBounded(*tf_buffer_, odom_frame_, base_frame_, stamp, tf_timeout_);
+          waited = true;
+        }
+        catch (const tf2::TransformException&)
+        {
+        }
       }
-      else
+      if (!waited)
       {
         t = tf_buffer_->lookupTransform(odom_frame_, base_frame_, ros::Time(0));  // the latest one
       }

@@ -40,6 +40,18 @@ place_weight: 0.5
 place_n0: 20.0
 # Scans whose most probable class is one of these are not used (a doorway belongs to two rooms). Default: [doorway]
 place_ignore: [doorway]
+# Fusion class -> place classifier class, when the classifier is coarser than the fusion (the shipped models know
+# corridor, doorway and room): comma form "office=room,..." or a YAML mapping. A fusion class is covered by its
+# target when the classifier has that class, else by the classifier class of its own name, else by none (no place
+# evidence). A classifier class covering one fusion class gives it (w p, w (1 - p), 1 - w); covering several
+# (room: office, kitchen, ...) it gives each of them only (0, w (1 - p), 1 - w (1 - p)): "a room" cannot single out
+# an office, but "not a room" speaks against it. Use the map the model was trained with (its `class_map`; the shipped
+# models: stairs=corridor). Default: "" (names must match); set here: the shipped models' map.
+place_class_map: "kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room"
+# Decision belief or pignistic: give a room its best class only when the belief in it exceeds the belief against it
+# (m_h > m_nh), else leave it "unknown". Off (the paper's argmax), a room with no support for any class gets the
+# most frequent class nothing speaks against. Unit: bool. Default: false
+require_support: false
 # Use the filtered (HMM) probabilities of `place` instead of the single-scan ones. Unit: bool. Default: true
 use_filtered_place: true
 

@@ -10,6 +10,8 @@
   <arg name="place" default="place"/>
   <!-- Learned object masses (learn_masses). -->
   <arg name="masses" default="$(find semantic_places)/config/ds_masses.yaml"/>
+  <!-- Fusion class -> classifier class (config/semantic_fusion.yaml ~place_class_map); empty: the config's. -->
+  <arg name="place_class_map" default=""/>
   <!-- Semantic map file for save_map / load_map (loaded at start when it exists); empty: none. -->
   <arg name="map_file" default=""/>
   <!-- Nodelet manager to load into; started here when start_manager is true. -->
@@ -24,6 +26,7 @@
     <rosparam command="load" file="$(find semantic_places)/config/semantic_fusion.yaml"/>
     <param name="masses" value="$(arg masses)"/>
     <param name="map_file" value="$(arg map_file)"/>
+    <param if="$(eval place_class_map != '')" name="place_class_map" value="$(arg place_class_map)"/>
     <remap from="map" to="$(arg map)"/>
     <remap from="objects" to="$(arg objects)"/>
     <remap from="doors" to="$(arg doors)"/>

@@ -12,6 +12,8 @@
   <!-- Labelled map (map_server YAML + labels section): the localizer publishes it on /map for the fusion. -->
   <arg name="map" default=""/>
   <arg name="model" default="$(find semantic_places)/models/laser_360.yaml"/>
+  <!-- Labelled-map class -> classifier class (the localizer's ~class_map; the fusion's ~place_class_map is set in
+       config/semantic_fusion.yaml, or with semantic_fusion.launch's place_class_map arg). -->
   <arg name="class_map" default="office=room,kitchen=room,toilet=room,lab=room,meeting=room,printer=room"/>
   <arg name="camera" default="/camera"/>
   <arg name="image" default="image_raw"/>

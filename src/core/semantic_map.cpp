@@ -395,14 +395,34 @@ void SemanticMap::updateRoom(RoomState* room)
   {
     const double n = room->place_samples;
     const double w = config_.place_weight * n / (n + config_.place_n0);
-    for (std::size_t j = 0; j < place_classes_.size(); ++j)
+    // The classifier class covering fusion class k: its place_class_map target when the classifier has that class,
+    // else k's own name (so one map serves a coarse and a fine classifier); npos when the classifier has neither.
+    const auto covering = [this](const std::string& name)
     {
-      const int k = masses_.classIndex(place_classes_[j]);
-      if (k >= 0)
+      const std::string& target = config_.place_class_map.apply(name);
+      auto j = std::find(place_classes_.begin(), place_classes_.end(), target);
+      if (j == place_classes_.end())
       {
-        const double p = room->place_sum[j] / n;
-        room->place[static_cast<std::size_t>(k)] = BinaryMass{w * p, w * (1.0 - p), 1.0 - w};
+        j = std::find(place_classes_.begin(), place_classes_.end(), name);
       }
+      return j == place_classes_.end() ? std::string::npos : static_cast<std::size_t>(j - place_classes_.begin());
+    };
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      const std::size_t j = covering(masses_.classes[k]);
+      if (j == std::string::npos)
+      {
+        continue;  // no classifier class covers k: no evidence
+      }
+      const double p = room->place_sum[j] / n;
+      std::size_t sharing = 0;  // fusion classes covered by the same classifier class
+      for (const auto& other : masses_.classes)
+      {
+        sharing += covering(other) == j ? 1 : 0;
+      }
+      // A singleton focal set {k} supports k; a coarse one {k, ...} only its complement speaks (against k).
+      room->place[k] = sharing == 1 ? BinaryMass{w * p, w * (1.0 - p), 1.0 - w} :
+                                      BinaryMass{0.0, w * (1.0 - p), 1.0 - w * (1.0 - p)};
     }
   }
   // Corridor rules, only for observed rooms.
@@ -494,6 +514,11 @@ void SemanticMap::updateRoom(RoomState* room)
   if (config_.decision == FusionDecision::BELIEF && score[static_cast<std::size_t>(best)] < config_.min_belief)
   {
     return;
+  }
+  const BinaryMass& chosen = room->total[static_cast<std::size_t>(best)];
+  if (config_.require_support && config_.decision != FusionDecision::FULL_FRAME && !(chosen.h > chosen.nh))
+  {
+    return;  // the evidence speaks against the best class more than for it: unknown
   }
   room->label = best;
   room->label_score = score[static_cast<std::size_t>(best)];

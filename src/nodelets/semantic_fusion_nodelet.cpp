@@ -215,6 +215,14 @@ bool SemanticFusionNodelet::readParameters(ros::NodeHandle& pnh)
   pnh.param("place_weight", fc.place_weight, fc.place_weight);
   pnh.param("place_n0", fc.place_n0, fc.place_n0);
   pnh.param("place_ignore", fc.place_ignore, fc.place_ignore);
+  std::string place_class_map;
+  pnh.param<std::string>("place_class_map", place_class_map, place_class_map);
+  if (!ClassMap::fromArgument(place_class_map, &fc.place_class_map, &error))
+  {
+    NODELET_FATAL("~place_class_map: %s; not starting", error.c_str());
+    return false;
+  }
+  pnh.param("require_support", fc.require_support, fc.require_support);
   pnh.param("use_corridor_rules", fc.use_corridor_rules, fc.use_corridor_rules);
   pnh.param("corridor_mass", fc.corridor_mass, fc.corridor_mass);
   if (!fc.validate(&error))

@@ -187,6 +187,9 @@ int main(int argc, char** argv)
               "0");
   args.option("min-object-mass", "M", "object types whose largest mass is below M give no evidence (0: paper)", "0");
   args.option("model", "F", "place model: also fuse the classifier's output on the simulated scans");
+  args.option("place-class-map", "SPEC",
+              "fusion class -> classifier class for a coarse model (office=room,...; ~place_class_map)", "");
+  args.flag("require-support", "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
   args.flag("verbose", "print every visited room's decision and masses");
   args.flag("json", "print one JSON object instead of the tables");
@@ -245,6 +248,11 @@ int main(int argc, char** argv)
     return bad("--min-object-mass must be in [0, 1]");
   }
   fc.use_corridor_rules = !args.has("no-corridor-rules");
+  fc.require_support = args.has("require-support");
+  if (!sp::ClassMap::fromArgument(args.get("place-class-map"), &fc.place_class_map, &error))
+  {
+    return bad("--place-class-map: " + error);
+  }
   const std::string seg_name = args.get("segmentation");
   sp::SegmentationMethod method = sp::SegmentationMethod::kDoors;
   if (seg_name != "truth" && !sp::parseSegmentationMethod(seg_name, &method))
@@ -482,6 +490,8 @@ int main(int argc, char** argv)
                    {"absence_weight", fc.absence_weight},
                    {"place_model", use_model ? args.get("model") : ""},
                    {"corridor_rules", fc.use_corridor_rules},
+                   {"require_support", fc.require_support},
+                   {"place_class_map", fc.place_class_map.toString()},
                    {"duration", duration}};
   if (args.has("json"))
   {

@@ -406,7 +406,8 @@ int main(int argc, char** argv)
   args.option("fusion-classes", "WHICH",
               "classes of the semantic map: 'model' (the mass table renamed by --class-map and merged into the "
               "classifier's classes, so that place output and objects vote in one frame) or 'masses' (the table's "
-              "own classes, e.g. office, kitchen: the classifier then only supports corridor)",
+              "own classes, e.g. office, kitchen: the classifier's coarse classes vote through --class-map, so its 'room' "
+              "speaks only against corridor)",
               "model");
   args.option("objects-topic", "TOPIC",
               "semantic_places/ObjectDetections topic fused with the place output ('' for none)", "/camera/objects");
@@ -928,7 +929,9 @@ int main(int argc, char** argv)
           corridors.push_back(r.id);
         }
       }
-      SemanticMap fusion(masses, FusionConfig());
+      FusionConfig fusion_config;
+      fusion_config.place_class_map = class_map;  // 'masses': the classifier's coarse classes vote through it
+      SemanticMap fusion(masses, fusion_config);
       if (!fusion.setRooms(seg.labels(), corridors, map->resolution(), map->originX(), map->originY(), map->originYaw(),
                            &error))
       {

@@ -199,6 +199,87 @@ TEST(SemanticMap, PlaceEvidenceIsTheDiscountedMeanOfTheScans)
   EXPECT_EQ(m.counters().place_rejected, 2u);
 }
 
+TEST(SemanticMap, CoarsePlaceClassesVoteThroughTheClassMap)
+{
+  // The shipped classifier knows corridor, doorway, room; office and kitchen are both "room".
+  auto c = config();
+  std::string error;
+  ASSERT_TRUE(semantic_places::ClassMap::parse("office=room,kitchen=room", &c.place_class_map, &error)) << error;
+  c.require_support = true;
+  SemanticMap m = makeMap(c);
+  semantic_places::PlaceEvidence p;
+  p.x = 7.0;
+  p.y = 2.0;
+  p.classes = {"corridor", "doorway", "room"};
+  p.probabilities = {0.3, 0.1, 0.6};
+  for (int i = 0; i < 20; ++i)
+  {
+    m.addPlace(p);
+  }
+  // w = 0.25. Corridor covers only corridor: (0.25 * 0.3, 0.25 * 0.7, 0.75). Room covers office and kitchen: it
+  // cannot single either out, only 1 - p(room) = 0.4 speaks against each: (0, 0.1, 0.9).
+  expectMass(m.room(2)->total[2], 0.075, 0.175, 0.75, 1e-9);
+  expectMass(m.room(2)->total[0], 0.0, 0.1, 0.9, 1e-9);
+  expectMass(m.room(2)->total[1], 0.0, 0.1, 0.9, 1e-9);
+  // Corridor has the only belief, but more against it than for it: with require_support the room stays unknown.
+  EXPECT_EQ(m.room(2)->label, -1);
+
+  // Without it (the default) the paper's argmax takes the one class with any belief.
+  c.require_support = false;
+  SemanticMap paper = makeMap(c);
+  for (int i = 0; i < 20; ++i)
+  {
+    paper.addPlace(p);
+  }
+  EXPECT_EQ(paper.room(2)->label, 2);
+
+  // A fine classifier with the same map: its own class names cover the fusion classes (the map's target "room"
+  // is no class of it), so the evidence is as without a map.
+  SemanticMap fine = makeMap(config());
+  c.require_support = true;
+  SemanticMap fine_mapped = makeMap(c);
+  semantic_places::PlaceEvidence q = p;
+  q.classes = {"office", "kitchen", "corridor"};
+  q.probabilities = {0.7, 0.2, 0.1};
+  for (int i = 0; i < 20; ++i)
+  {
+    fine.addPlace(q);
+    fine_mapped.addPlace(q);
+  }
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    expectMass(fine_mapped.room(2)->total[k], fine.room(2)->total[k].h, fine.room(2)->total[k].nh,
+               fine.room(2)->total[k].uh, 1e-12);
+  }
+  expectMass(fine_mapped.room(2)->total[0], 0.175, 0.075, 0.75, 1e-9);
+  EXPECT_EQ(fine_mapped.room(2)->label, 0);
+}
+
+TEST(SemanticMap, CoarseRoomEvidenceAndAnObjectDecideTogether)
+{
+  // "Not a corridor" from the classifier plus a sink seen in the room: kitchen.
+  auto c = config();
+  c.min_sightings = 1;
+  std::string error;
+  ASSERT_TRUE(semantic_places::ClassMap::parse("office=room,kitchen=room", &c.place_class_map, &error)) << error;
+  c.require_support = true;
+  SemanticMap m = makeMap(c);
+  semantic_places::PlaceEvidence p;
+  p.x = 7.0;
+  p.y = 2.0;
+  p.classes = {"corridor", "doorway", "room"};
+  p.probabilities = {0.1, 0.0, 0.9};
+  for (int i = 0; i < 20; ++i)
+  {
+    m.addPlace(p);
+  }
+  EXPECT_EQ(m.room(2)->label, -1);
+  m.addObject(seen("sink", 7.0, 4.0, 6.0, 4.0));
+  // Kitchen: sink (0.5, 0, 0.5) (+) place (0, 0.025, 0.975): K = 0.0125, (0.4875 / 0.9875, 0.0125 / 0.9875, ...).
+  expectMass(m.room(2)->total[1], 0.4875 / 0.9875, 0.0125 / 0.9875, 0.4875 / 0.9875, 1e-9);
+  EXPECT_EQ(m.room(2)->label, 1);
+}
+
 TEST(SemanticMap, CorridorRulesApplyToObservedRoomsOnly)
 {
   auto c = config();

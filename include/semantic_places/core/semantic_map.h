@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "semantic_places/core/class_map.h"
 #include "semantic_places/core/ds_fusion.h"
 
 namespace semantic_places
@@ -65,6 +66,23 @@ struct FusionConfig
   double place_weight = 0.5;        ///< w of the place evidence (reliability of the classifier)
   double place_n0 = 20.0;           ///< scans for half the weight
   std::vector<std::string> place_ignore = {"doorway"};  ///< scans whose top class is one of these are skipped
+  /**
+   * Fusion class -> place classifier class, for a classifier coarser than the fusion (e.g. office=room,
+   * kitchen=room: the classifier's "room" covers both). Fusion class k is covered by its target when the classifier
+   * has that class, else by the classifier class of k's own name (so one map serves coarse and fine classifiers).
+   * The mean probability p of the covering class gives k (w p, w (1 - p), 1 - w) when k is the only fusion class it
+   * covers, and (0, w (1 - p), 1 - w (1 - p)) when it covers several (the coarse focal set {k, ...} projected on k's
+   * binary frame: it cannot single k out, only its complement speaks against k). Uncovered classes get no place
+   * evidence. Empty: names must match (as before).
+   */
+  ClassMap place_class_map;
+  /**
+   * Decision (BELIEF and PIGNISTIC), our option: the best class is only taken when its belief exceeds its disbelief
+   * (m_h > m_nh); otherwise the room stays unknown. Off (the paper's argmax, ties by training places): a room with
+   * no support for any class then gets the most frequent class that nothing speaks against, which is right more
+   * often than not in the generated buildings (75.8 % of the visited rooms vs 64.2 % with this on, README).
+   */
+  bool require_support = false;
   bool use_corridor_rules = true;                       ///< fuse the segmentation's corridor flag
   double corridor_mass = 0.6;                           ///< c of the corridor-rule evidence
   /**

@@ -70,6 +70,9 @@ room_area_min: 1.0
 room_area_max: 47.0
 # Passages narrower than this are doorways for the geometric finder. Unit: m. Default: 1.0
 door_width: 1.0
+# Obstacles up to this area that only one room surrounds (free-standing furniture) belong to that room: its layers
+# and labels cover them. 0: obstacle cells are never in a room (the papers). Unit: m^2, >= 0. Default: 1.0
+furniture_area: 1.0
 # Door detections below this confidence are ignored; detections closer than door_merge_distance to a known door
 # are the same door. A new door triggers a new segmentation after at most resegment_period.
 # Units: none, m, s. Defaults: 0.5, 0.5, 5.0

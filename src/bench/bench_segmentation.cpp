@@ -1,6 +1,6 @@
 // bench_segmentation: every segmentation method on every ground-truth map of ../shared/data/segmentation (with and
 // without furniture); prints a Markdown table of Bormann et al.'s recall / precision per map, the means and the time.
-// Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT = method[:door_width[:merge_area[:fill_obstacle_area]]],
+// Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT = method[:door_width[:merge_area[:fill_obstacle_area[:furniture_area]]]],
 // e.g. doors:1.3:0:0 (the paper's door segmentation without our additions); omitted fields keep the defaults.
 // DATA_DIR defaults to $SEMANTIC_PLACES_DATA/segmentation.
 // bench_segmentation --corridors MAP.yaml ...: the corridor rules against labelled maps (classes "corridor" and
@@ -38,10 +38,12 @@ bool parseVariant(const std::string& text, Variant* v)
   std::string width;
   std::string merge;
   std::string fill;
+  std::string furniture;
   std::getline(ss, method, ':');
   std::getline(ss, width, ':');
   std::getline(ss, merge, ':');
   std::getline(ss, fill, ':');
+  std::getline(ss, furniture, ':');
   if (!parseSegmentationMethod(method, &v->config.method))
   {
     return false;
@@ -61,6 +63,10 @@ bool parseVariant(const std::string& text, Variant* v)
   if (!fill.empty())
   {
     v->config.fill_obstacle_area = std::atof(fill.c_str());
+  }
+  if (!furniture.empty())
+  {
+    v->config.furniture_area = std::atof(furniture.c_str());
   }
   v->name = text;
   return true;
@@ -144,7 +150,7 @@ int main(int argc, char** argv)
   std::string dir = argc > 1 ? argv[1] : (env ? std::string(env) + "/segmentation" : std::string());
   if (dir.empty())
   {
-    std::cerr << "usage: bench_segmentation DATA_DIR [method[:door_width[:merge_area[:fill_obstacle_area]]] ...]\n";
+    std::cerr << "usage: bench_segmentation DATA_DIR [method[:door_width[:merge_area[:fill_obstacle_area[:furniture_area]]]] ...]\n";
     return 2;
   }
   std::vector<Variant> variants;

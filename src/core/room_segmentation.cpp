@@ -334,6 +334,75 @@ void fillSmallObstacles(cv::Mat* free, std::size_t max_cells)
   }
 }
 
+/**
+ * Gives each obstacle part (8-connected, not touching the border, at most max_cells cells) the room label of its free
+ * 4-neighbours when they all carry the same label >= 1 (free-standing furniture inside one room); parts next to two
+ * rooms, to unlabelled free space or to the border (walls) stay 0.
+ */
+void labelEnclosedObstacles(const cv::Mat& original_free, std::size_t max_cells, cv::Mat* labels)
+{
+  cv::Mat obstacles = original_free == 0;
+  cv::Mat comp;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(obstacles, comp, stats, centroids, 8, CV_32S);
+  constexpr int32_t kNone = 0, kConflict = -1;
+  std::vector<int32_t> room(static_cast<std::size_t>(n), kNone);
+  std::vector<uint8_t> candidate(static_cast<std::size_t>(n), 0);
+  for (int i = 1; i < n; ++i)
+  {
+    const int x = stats.at<int>(i, cv::CC_STAT_LEFT);
+    const int y = stats.at<int>(i, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH);
+    const int h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    const bool border = x == 0 || y == 0 || x + w == comp.cols || y + h == comp.rows;
+    candidate[static_cast<std::size_t>(i)] =
+        !border && static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) <= max_cells ? 1 : 0;
+  }
+  const int dr[4] = {-1, 1, 0, 0};
+  const int dc[4] = {0, 0, -1, 1};
+  for (int r = 1; r + 1 < comp.rows; ++r)
+  {
+    const int32_t* c = comp.ptr<int32_t>(r);
+    for (int col = 1; col + 1 < comp.cols; ++col)
+    {
+      const auto i = static_cast<std::size_t>(c[col]);
+      if (i == 0 || candidate[i] == 0 || room[i] == kConflict)
+      {
+        continue;
+      }
+      for (int k = 0; k < 4; ++k)
+      {
+        const int rr = r + dr[k], cc = col + dc[k];
+        if (original_free.at<uint8_t>(rr, cc) == 0)
+        {
+          continue;
+        }
+        const int32_t l = labels->at<int32_t>(rr, cc);
+        if (l <= 0 || (room[i] != kNone && room[i] != l))
+        {
+          room[i] = kConflict;
+          break;
+        }
+        room[i] = l;
+      }
+    }
+  }
+  for (int r = 0; r < comp.rows; ++r)
+  {
+    const int32_t* c = comp.ptr<int32_t>(r);
+    int32_t* out = labels->ptr<int32_t>(r);
+    for (int col = 0; col < comp.cols; ++col)
+    {
+      const int32_t l = room[static_cast<std::size_t>(c[col])];
+      if (c[col] != 0 && candidate[static_cast<std::size_t>(c[col])] != 0 && l > 0)
+      {
+        out[col] = l;
+      }
+    }
+  }
+}
+
 /// Deterministic, well-separated colour of a room id (golden-ratio hue steps).
 cv::Vec3b colourOf(int id)
 {
@@ -421,6 +490,10 @@ bool SegmentationConfig::validate(std::string* error) const
   if (!(std::isfinite(fill_obstacle_area) && fill_obstacle_area >= 0.0))
   {
     return bad("fill_obstacle_area", "must be >= 0 m^2");
+  }
+  if (!(std::isfinite(furniture_area) && furniture_area >= 0.0))
+  {
+    return bad("furniture_area", "must be >= 0 m^2");
   }
   if (!(std::isfinite(polygon_min_hole_area) && polygon_min_hole_area >= 0.0))
   {
@@ -768,6 +841,10 @@ bool segmentRooms(const OccupancyGridInput& grid, const SegmentationConfig& conf
   cv::Mat labels = growRegions(free, seeds, cells_of(config.min_region_area));
   mergeSmallSegments(&labels, cells_of(config.merge_area));
   labels.setTo(0, original_free == 0);
+  if (config.furniture_area > 0.0)
+  {
+    labelEnclosedObstacles(original_free, cells_of(config.furniture_area), &labels);
+  }
   *out = RoomSegmentation::fromLabels(labels, grid, config);
   return true;
 }

@@ -241,6 +241,7 @@ bool SemanticFusionNodelet::readParameters(ros::NodeHandle& pnh)
   pnh.param("room_area_min", seg_config_.room_area_min, seg_config_.room_area_min);
   pnh.param("room_area_max", seg_config_.room_area_max, seg_config_.room_area_max);
   pnh.param("door_width", seg_config_.door_width, seg_config_.door_width);
+  pnh.param("furniture_area", seg_config_.furniture_area, seg_config_.furniture_area);
   if (!seg_config_.validate(&error))
   {
     NODELET_FATAL("segmentation parameters: %s; not starting", error.c_str());

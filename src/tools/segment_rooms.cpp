@@ -131,6 +131,10 @@ int main(int argc, char** argv)
   args.option("merge-area", "M2", "merge segments smaller than this into their neighbour (m^2, 0 = off)", "0");
   args.option("fill-obstacle-area", "M2",
               "obstacles smaller than this (furniture legs, posts) do not split rooms (m^2, 0 = off)", "0.1");
+  args.option("furniture-area", "M2",
+              "obstacles up to this area that only one room surrounds belong to that room in the result (m^2, 0 = "
+              "off)",
+              "1.0");
   int exit_code = tools::EXIT_OK;
   if (!args.parse(argc, argv, &exit_code))
   {
@@ -154,7 +158,8 @@ int main(int argc, char** argv)
   }
   if (!args.getDouble("door-width", &config.door_width) || !args.getDouble("room-area-min", &config.room_area_min) ||
       !args.getDouble("room-area-max", &config.room_area_max) || !args.getDouble("merge-area", &config.merge_area) ||
-      !args.getDouble("fill-obstacle-area", &config.fill_obstacle_area))
+      !args.getDouble("fill-obstacle-area", &config.fill_obstacle_area) ||
+      !args.getDouble("furniture-area", &config.furniture_area))
   {
     return tools::EXIT_BAD_INPUT;
   }

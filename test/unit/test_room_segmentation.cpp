@@ -267,6 +267,7 @@ TEST(RoomSegmentation, SmallFreeStandingObstaclesDoNotSplitARoom)
   g.free(cv::Rect(static_cast<int>(std::lround(3.05 / RES)), static_cast<int>(std::lround(1.25 / RES)), 6, 6)).setTo(0);
   SegmentationConfig c = configFor(SegmentationMethod::kDoors);
   c.fill_obstacle_area = 0.0;
+  c.furniture_area = 0.0;  // the post stays an obstacle in the result (see the next test)
   RoomSegmentation seg;
   std::string error;
   ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
@@ -279,6 +280,41 @@ TEST(RoomSegmentation, SmallFreeStandingObstaclesDoNotSplitARoom)
   c.fill_obstacle_area = 0.05;  // smaller than the post: it splits again
   ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
   EXPECT_EQ(seg.rooms().size(), 2u);
+}
+
+TEST(RoomSegmentation, FreeStandingFurnitureBelongsToItsRoom)
+{
+  // Two 6 m x 6 m rooms joined by a 0.9 m door: a 0.5 m x 0.5 m table in the left room, a 0.4 m x 0.4 m cabinet
+  // against the right room's outer wall (part of the wall's obstacle) and a 0.4 m x 0.4 m box spanning the
+  // door's opening so that it touches both rooms.
+  OccupancyGridInput g = twoRooms(0.9);
+  const auto block = [&g](double x, double y, double side)
+  {
+    const int n = static_cast<int>(std::lround(side / RES));  // rows grow downwards, y upwards (as carve())
+    g.free(cv::Rect(static_cast<int>(std::lround(x / RES)), g.free.rows - static_cast<int>(std::lround((y + side) / RES)),
+                    n, n))
+        .setTo(0);
+  };
+  block(2.0, 2.0, 0.5);
+  block(12.0, 3.0, 0.4);
+  block(6.1, 3.15, 0.3);
+  SegmentationConfig c = configFor(SegmentationMethod::kDoors);
+  RoomSegmentation seg;
+  std::string error;
+  ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
+  ASSERT_EQ(seg.rooms().size(), 2u);
+  const int left = seg.roomAt(1.0, 1.0);
+  ASSERT_GT(left, 0);
+  EXPECT_EQ(seg.roomAt(2.25, 2.25), left);  // the table is in its room
+  EXPECT_EQ(seg.roomAt(12.3, 3.2), 0);      // the cabinet is part of the wall
+  EXPECT_EQ(seg.roomAt(6.3, 3.3), 0);       // next to both rooms: in neither
+  EXPECT_EQ(seg.roomAt(6.3, 0.1), 0);       // walls stay walls
+  c.furniture_area = 0.2;                   // smaller than the table: it stays an obstacle
+  ASSERT_TRUE(segmentRooms(g, c, {}, cv::Mat(), &seg, &error)) << error;
+  EXPECT_EQ(seg.roomAt(2.25, 2.25), 0);
+  c.furniture_area = -1.0;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("furniture_area"), std::string::npos) << error;
 }
 
 TEST(RoomSegmentation, WorldCoordinatesFollowTheOrigin)
@@ -452,7 +488,7 @@ TEST(RealGroundTruth, DoorsMethodReachesTheTargetsOnMapsWithoutFurniture)
   EXPECT_GE(precision, 0.95);
 }
 
-TEST(RealGroundTruth, DoorsMethodOnFurnishedMapsKeepsItsMeasuredFigures)
+TEST(RealGroundTruth, DoorsMethodReachesTheTargetsOnMapsWithFurniture)
 {
   const std::string dir = segmentationData();
   if (dir.empty())
@@ -463,8 +499,14 @@ TEST(RealGroundTruth, DoorsMethodOnFurnishedMapsKeepsItsMeasuredFigures)
   double recall = 0.0;
   double precision = 0.0;
   ASSERT_TRUE(scoreRealMaps(dir, true, SegmentationConfig(), &recall, &precision));
-  // Measured 94.4 / 95.1: recall just below the 95 % target (furniture fixed to walls still narrows passages inside
-  // rooms, and furniture cells are never room cells; see dev/experiments/segmentation.md).
-  EXPECT_GE(recall, 0.94);
+  RecordProperty("recall", std::to_string(recall));
+  RecordProperty("precision", std::to_string(precision));
+  // Measured 95.8 / 95.1 with furniture_area 1 m^2 (free-standing furniture belongs to its room); without it
+  // 94.4 / 95.1, furniture cells never being room cells (dev/experiments/segmentation.md).
+  EXPECT_GE(recall, 0.95);
   EXPECT_GE(precision, 0.95);
+  SegmentationConfig paper;
+  paper.furniture_area = 0.0;
+  ASSERT_TRUE(scoreRealMaps(dir, true, paper, &recall, &precision));
+  EXPECT_LT(recall, 0.95);  // the addition is what reaches the target
 }

@@ -93,6 +93,11 @@ struct SegmentationConfig
   /// treated as free for the seed search and the region growing, and are obstacles (0) again in the result, so
   /// that small free-standing furniture does not split rooms (0 = off, as in the papers; our addition)
   double fill_obstacle_area = 0.1;
+  /// m^2, obstacles (8-connected, not touching the image border) up to this area whose free neighbours all lie in
+  /// one room are given that room's label in the result: a room includes its free-standing furniture, as a floor plan
+  /// does (0 = off: obstacle cells are never in a room, as in the papers; our addition, default 1 m^2:
+  /// with-furniture recall 94.4 -> 95.8 % on the ipa maps, README)
+  double furniture_area = 1.0;
 
   // Corridor rules (Siemiatkowska et al. Sec. 3): a room is a corridor when its polygon (contour simplified by
   // Douglas-Peucker with polygon_epsilon) satisfies max_side >= corridor_min_side AND (span_ratio >=

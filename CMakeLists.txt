@@ -274,6 +274,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_localization ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_localization_nodelets
     ${PROJECT_NAME}_nodelets)
   add_rostest(test/rostest/localization_global.test DEPENDENCIES test_localization)
+  # Mode semantic through the nodelet's default lean step (semantic_fast_path).
+  add_rostest(test/rostest/localization_semantic_tracking.test DEPENDENCIES test_localization)
   # The node: amcl_pose, particlecloud and map with good parameters, a fatal stop (no amcl_pose) on a bad one.
   add_rostest(test/rostest/localization_interface.test DEPENDENCIES semantic_localization_node test_localization)
   # rviz with rviz/localization.rviz under Xvfb: the particle cloud is on the screenshot.

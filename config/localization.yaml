@@ -75,12 +75,20 @@ resample_ess: 0.5
 # is replaced with probability 1 - w_fast / w_slow (at most recovery_max_fraction) by a pose uniform over free
 # space (recovery: uniform) or from cells of the observed place class, weighted by P(z | class) (recovery: semantic,
 # "semantic sensor resetting"; uniform when no place label is given). none | uniform | semantic. Default: none
+# (as amcl). With the experiment's settings it took global localization in look-alike buildings from 50-90 % to
+# 100 % of the runs (README); with this file's untempered laser settings, semantic / 0.05 / 0.5 / 0.1 failed the
+# shipped-bag global localization rostest in its one run (40 m off at the end), so it stays off here.
 recovery: none
-# Units: 1 / update. 0 <= slow < fast <= 1 when on (Thrun: slow << fast). Defaults: 0.0, 0.0 (amcl's: 0.001, 0.1)
+# Units: 1 / update. 0 <= slow < fast <= 1 when on (Thrun: slow << fast). Defaults: 0.0, 0.0 (amcl's: 0.001, 0.1,
+# which never injected in our runs; the experiments use 0.05, 0.5)
 recovery_alpha_slow: 0.0
 recovery_alpha_fast: 0.0
 # Unit: fraction of N. [0, 1]. Default: 0.25
 recovery_max_fraction: 0.25
+# Modes semantic and odometry without KLD: the lean filter step (the same odometry model and Eq. 5 term as MRPT's
+# step, 2.8x faster: 1.9 ms for 10,000 particles from a global cloud) instead of MRPT's CMonteCarloLocalization2D.
+# Unit: bool. Default: false (the code); set here: true
+semantic_fast_path: true
 
 # Filter steps: after this much odometry translation or rotation since the previous step (amcl's names), and on
 # the first scan after start, initialpose or global_localization, and after request_nomotion_update.

@@ -31,6 +31,9 @@
   <arg name="manager" default="semantic_places_manager"/>
   <arg name="start_manager" default="true"/>
   <arg name="use_rviz" default="false"/>
+  <!-- A parameter file loaded after config/localization.yaml, e.g. config/localization_global.yaml (global
+       localization in look-alike buildings); empty: none. -->
+  <arg name="overrides" default=""/>
 
   <include if="$(arg classifier)" file="$(find semantic_places)/launch/place_classification.launch">
     <arg name="scan" value="$(arg scan)"/>
@@ -47,6 +50,7 @@
   <node pkg="nodelet" type="nodelet" name="semantic_localization" output="screen"
         args="load semantic_places/SemanticLocalization $(arg manager)">
     <rosparam command="load" file="$(find semantic_places)/config/localization.yaml"/>
+    <rosparam if="$(eval overrides != '')" command="load" file="$(arg overrides)"/>
     <param name="map_file" value="$(arg map)"/>
     <param name="model" value="$(arg model)"/>
     <param name="mode" value="$(arg mode)"/>

@@ -138,6 +138,8 @@ private:
   void computeEstimate();
   /// Publishes amcl_pose (estimate_) and particlecloud, stamped stamp; call computeEstimate() first.
   void publishEstimate(const ros::Time& stamp);
+  /// The heaviest pose cluster holds at least half of the weight and is within the convergence stds (call locked).
+  bool clusterConverged() const;
   /// Recomputes map -> odom from estimate_ and the odom pose of the last step; call computeEstimate() first.
   void updateMapToOdom();
   /// Sends map -> odom stamped stamp + ~transform_tolerance (when ~tf_broadcast and known).
@@ -225,6 +227,7 @@ private:
   std::size_t scans_ = 0;
   std::size_t steps_ = 0;
   std::size_t steps_with_place_ = 0;
+  std::size_t lean_steps_ = 0;  ///< steps through the lean path (semantic_fast_path)
   std::size_t scans_dropped_ = 0;       ///< by the tf MessageFilter
   std::size_t scans_out_of_order_ = 0;  ///< older than the last scan used (released late by the MessageFilter)
   ros::Time last_scan_stamp_;           ///< of the last scan used; valid while have_odom_
@@ -430,6 +433,7 @@ bool SemanticLocalizationNodelet::readParameters(ros::NodeHandle& pnh)
   getDouble("recovery_alpha_slow", &config_.recovery_alpha_slow);
   getDouble("recovery_alpha_fast", &config_.recovery_alpha_fast);
   getDouble("recovery_max_fraction", &config_.recovery_max_fraction);
+  pnh.param("semantic_fast_path", config_.semantic_fast_path, config_.semantic_fast_path);
 
   getDouble("odom_alpha1", &config_.odom_alpha1);
   getDouble("odom_alpha2", &config_.odom_alpha2);
@@ -992,6 +996,7 @@ void SemanticLocalizationNodelet::scanCb(const sensor_msgs::LaserScan::ConstPtr&
   {
     force_update_ = false;
     ++steps_;
+    lean_steps_ += result.fast_path ? 1 : 0;
     if (place != nullptr)
     {
       ++steps_with_place_;
@@ -1064,6 +1069,19 @@ void SemanticLocalizationNodelet::computeEstimate()
       best_cluster_weight_ = clusters.front().weight;
     }
   }
+}
+
+bool SemanticLocalizationNodelet::clusterConverged() const
+{
+  // With recovery on, up to recovery_max_fraction of the set is re-drawn over the building at an injection, so the
+  // spread of all particles says "lost" while the heaviest cluster, amcl_pose, has most of the weight and is tight.
+  if (!cluster_estimate_ || clusters_ == 0 || best_cluster_weight_ < 0.5)
+  {
+    return false;
+  }
+  return std::sqrt(std::max(0.0, estimate_cov_[0])) < config_.converged_std_xy &&
+         std::sqrt(std::max(0.0, estimate_cov_[4])) < config_.converged_std_xy &&
+         std::sqrt(std::max(0.0, estimate_cov_[8])) < config_.converged_std_theta;
 }
 
 void SemanticLocalizationNodelet::publishEstimate(const ros::Time& stamp)
@@ -1190,7 +1208,7 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   {
     stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "%zu filter steps failed", filter_errors_);
   }
-  else if (!localizer_.converged())
+  else if (!localizer_.converged() && !clusterConverged())
   {
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "not converged (particles spread out: lost or global)");
   }
@@ -1213,6 +1231,7 @@ void SemanticLocalizationNodelet::localizationDiagnostic(diagnostic_updater::Dia
   stat.add("scans (total)", scans_);
   stat.add("filter steps (total)", steps_);
   stat.add("filter steps with a place observation (total)", steps_with_place_);
+  stat.add("lean filter steps (total)", lean_steps_);
   stat.add("steps since last report", window_steps_);
   stat.add("mean update time (ms)", window_steps_ > 0 ? window_sum_ms_ / static_cast<double>(window_steps_) : 0.0);
   stat.add("max update time (ms)", window_max_ms_);

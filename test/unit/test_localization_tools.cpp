@@ -123,6 +123,30 @@ TEST(LocalizationExperimentTool, SmallRunReportsEveryMode)
   EXPECT_GT(j["path_length"].get<double>(), 5.0);
 }
 
+TEST(LocalizationExperimentTool, GlobalLocalizationOnTheShippedBagWithTheGlobalSettings)
+{
+  // The rostests' building and bag (test/data), the place labels of the shipped classifier, the settings of
+  // config/localization_global.yaml as flags, 40,000 particles: deterministic per seed. Measured 9 of 10 runs right
+  // (10,000 particles: 6 of 10; the defaults: 4 of 10 - the building has look-alike wings the three classes do not
+  // tell apart). localization_global.test checks the nodelet's side of the same (service, collapse of the cloud).
+  const std::string data = std::string(PACKAGE_DIR) + "/test/data";
+  const std::string out = semantic_places::test::makeTempDir("test_localization_global_") + "/result.json";
+  const ToolResult r = runTool(
+      "localization_experiment",
+      "--map " + data + "/sim_world/map.yaml --scans " + data + "/sim_run.scans.jsonl --mode semantic_laser --runs 10 "
+      "--particles 40000 --labels classifier --model " + std::string(PACKAGE_DIR) + "/models/laser_360.yaml "
+      "--estimate cluster --laser-sigma 0.5 --laser-max-corr 1.0 --laser-decimation 20 --alpha 0.5 --laser-alpha 0.2 "
+      "--recovery semantic --recovery-alpha-slow 0.05 --recovery-alpha-fast 0.5 --recovery-max-fraction 0.1 "
+      "--json-out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  nlohmann::json j;
+  std::ifstream in(out);
+  ASSERT_NO_THROW(j = nlohmann::json::parse(in));
+  const auto& mode = j["modes"]["semantic_laser"];
+  RecordProperty("success_rate", std::to_string(mode["success_rate"].get<double>()));
+  EXPECT_GE(mode["success_rate"].get<double>(), 0.8) << mode.dump();
+}
+
 TEST(BenchLocalizationTool, HelpAndBadArguments)
 {
   ToolResult r = runTool("bench_localization", "--help");

@@ -1,11 +1,12 @@
 // bench_segmentation: every segmentation method on every ground-truth map of ../shared/data/segmentation (with and
 // without furniture); prints a Markdown table of Bormann et al.'s recall / precision per map, the means and the time.
-// Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT = method[:door_width[:merge_area[:fill_obstacle_area[:furniture_area]]]],
-// e.g. doors:1.3:0:0 (the paper's door segmentation without our additions); omitted fields keep the defaults.
-// DATA_DIR defaults to $SEMANTIC_PLACES_DATA/segmentation.
-// bench_segmentation --corridors MAP.yaml ...: the corridor rules against labelled maps (classes "corridor" and
-// "room"/others): each room of the default segmentation takes the majority class of its labelled cells (doorway and
-// unlabelled cells ignored); prints the confusion of is_corridor against it, by room count and by area.
+// Usage: bench_segmentation [DATA_DIR] [VARIANT ...], VARIANT =
+// method[:door_width[:merge_area[:fill_obstacle_area[:furniture_area]]]], e.g. doors:1.3:0:0 (the paper's door
+// segmentation without our additions); omitted fields keep the defaults. DATA_DIR defaults to
+// $SEMANTIC_PLACES_DATA/segmentation. bench_segmentation --corridors MAP.yaml ...: the corridor rules against labelled
+// maps (classes "corridor" and "room"/others): each room of the default segmentation takes the majority class of its
+// labelled cells (doorway and unlabelled cells ignored); prints the confusion of is_corridor against it, by room count
+// and by area.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -150,7 +151,8 @@ int main(int argc, char** argv)
   std::string dir = argc > 1 ? argv[1] : (env ? std::string(env) + "/segmentation" : std::string());
   if (dir.empty())
   {
-    std::cerr << "usage: bench_segmentation DATA_DIR [method[:door_width[:merge_area[:fill_obstacle_area[:furniture_area]]]] ...]\n";
+    std::cerr << "usage: bench_segmentation DATA_DIR "
+                 "[method[:door_width[:merge_area[:fill_obstacle_area[:furniture_area]]]] ...]\n";
     return 2;
   }
   std::vector<Variant> variants;

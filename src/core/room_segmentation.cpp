@@ -301,6 +301,15 @@ void mergeSmallSegments(cv::Mat* labels, std::size_t merge_cells)
   }
 }
 
+/// True when component i (connectedComponentsWithStats) touches the border of an image of this size.
+bool touchesBorder(const cv::Mat& stats, int i, const cv::Size& size)
+{
+  const int x = stats.at<int>(i, cv::CC_STAT_LEFT);
+  const int y = stats.at<int>(i, cv::CC_STAT_TOP);
+  return x == 0 || y == 0 || x + stats.at<int>(i, cv::CC_STAT_WIDTH) == size.width ||
+         y + stats.at<int>(i, cv::CC_STAT_HEIGHT) == size.height;
+}
+
 /// Sets free every 8-connected obstacle part with fewer than max_cells cells that does not touch the image border.
 void fillSmallObstacles(cv::Mat* free, std::size_t max_cells)
 {
@@ -312,13 +321,10 @@ void fillSmallObstacles(cv::Mat* free, std::size_t max_cells)
   std::vector<uint8_t> fill(static_cast<std::size_t>(n), 0);
   for (int i = 1; i < n; ++i)
   {
-    const int x = stats.at<int>(i, cv::CC_STAT_LEFT);
-    const int y = stats.at<int>(i, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH);
-    const int h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const bool border = x == 0 || y == 0 || x + w == free->cols || y + h == free->rows;
-    fill[static_cast<std::size_t>(i)] =
-        !border && static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) < max_cells ? 1 : 0;
+    fill[static_cast<std::size_t>(i)] = !touchesBorder(stats, i, free->size()) &&
+                                                static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) < max_cells
+                                            ? 1
+                                            : 0;
   }
   for (int r = 0; r < comp.rows; ++r)
   {
@@ -351,13 +357,11 @@ void labelEnclosedObstacles(const cv::Mat& original_free, std::size_t max_cells,
   std::vector<uint8_t> candidate(static_cast<std::size_t>(n), 0);
   for (int i = 1; i < n; ++i)
   {
-    const int x = stats.at<int>(i, cv::CC_STAT_LEFT);
-    const int y = stats.at<int>(i, cv::CC_STAT_TOP);
-    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH);
-    const int h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const bool border = x == 0 || y == 0 || x + w == comp.cols || y + h == comp.rows;
     candidate[static_cast<std::size_t>(i)] =
-        !border && static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) <= max_cells ? 1 : 0;
+        !touchesBorder(stats, i, comp.size()) &&
+                static_cast<std::size_t>(stats.at<int>(i, cv::CC_STAT_AREA)) <= max_cells
+            ? 1
+            : 0;
   }
   const int dr[4] = {-1, 1, 0, 0};
   const int dc[4] = {0, 0, -1, 1};

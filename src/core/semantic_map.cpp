@@ -421,8 +421,8 @@ void SemanticMap::updateRoom(RoomState* room)
         sharing += covering(other) == j ? 1 : 0;
       }
       // A singleton focal set {k} supports k; a coarse one {k, ...} only its complement speaks (against k).
-      room->place[k] = sharing == 1 ? BinaryMass{w * p, w * (1.0 - p), 1.0 - w} :
-                                      BinaryMass{0.0, w * (1.0 - p), 1.0 - w * (1.0 - p)};
+      room->place[k] = sharing == 1 ? BinaryMass{w * p, w * (1.0 - p), 1.0 - w}
+                                    : BinaryMass{0.0, w * (1.0 - p), 1.0 - w * (1.0 - p)};
     }
   }
   // Corridor rules, only for observed rooms.

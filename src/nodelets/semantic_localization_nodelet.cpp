@@ -227,7 +227,7 @@ private:
   std::size_t scans_ = 0;
   std::size_t steps_ = 0;
   std::size_t steps_with_place_ = 0;
-  std::size_t lean_steps_ = 0;  ///< steps through the lean path (semantic_fast_path)
+  std::size_t lean_steps_ = 0;          ///< steps through the lean path (semantic_fast_path)
   std::size_t scans_dropped_ = 0;       ///< by the tf MessageFilter
   std::size_t scans_out_of_order_ = 0;  ///< older than the last scan used (released late by the MessageFilter)
   ros::Time last_scan_stamp_;           ///< of the last scan used; valid while have_odom_

@@ -189,7 +189,8 @@ int main(int argc, char** argv)
   args.option("model", "F", "place model: also fuse the classifier's output on the simulated scans");
   args.option("place-class-map", "SPEC",
               "fusion class -> classifier class for a coarse model (office=room,...; ~place_class_map)", "");
-  args.flag("require-support", "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
+  args.flag("require-support",
+            "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
   args.flag("verbose", "print every visited room's decision and masses");
   args.flag("json", "print one JSON object instead of the tables");

@@ -403,12 +403,13 @@ int main(int argc, char** argv)
               "laser in the base frame (m, m, rad); default: the bag's base -> scan frame transform on /tf_static, "
               "else 0,0,0");
   args.option("masses", "F.yaml", "Dempster-Shafer masses of the object types (default: config/ds_masses.yaml)");
-  args.option("fusion-classes", "WHICH",
-              "classes of the semantic map: 'model' (the mass table renamed by --class-map and merged into the "
-              "classifier's classes, so that place output and objects vote in one frame) or 'masses' (the table's "
-              "own classes, e.g. office, kitchen: the classifier's coarse classes vote through --class-map, so its 'room' "
-              "speaks only against corridor)",
-              "model");
+  args.option(
+      "fusion-classes", "WHICH",
+      "classes of the semantic map: 'model' (the mass table renamed by --class-map and merged into the "
+      "classifier's classes, so that place output and objects vote in one frame) or 'masses' (the table's "
+      "own classes, e.g. office, kitchen: the classifier's coarse classes vote through --class-map, so its 'room' "
+      "speaks only against corridor)",
+      "model");
   args.option("objects-topic", "TOPIC",
               "semantic_places/ObjectDetections topic fused with the place output ('' for none)", "/camera/objects");
   args.option("camera-frame", "FRAME", "frame of the detections' bearing/range (child of --base-frame on /tf_static)",

@@ -133,11 +133,16 @@ TEST(LocalizationExperimentTool, GlobalLocalizationOnTheShippedBagWithTheGlobalS
   const std::string out = semantic_places::test::makeTempDir("test_localization_global_") + "/result.json";
   const ToolResult r = runTool(
       "localization_experiment",
-      "--map " + data + "/sim_world/map.yaml --scans " + data + "/sim_run.scans.jsonl --mode semantic_laser --runs 10 "
-      "--particles 40000 --labels classifier --model " + std::string(PACKAGE_DIR) + "/models/laser_360.yaml "
-      "--estimate cluster --laser-sigma 0.5 --laser-max-corr 1.0 --laser-decimation 20 --alpha 0.5 --laser-alpha 0.2 "
-      "--recovery semantic --recovery-alpha-slow 0.05 --recovery-alpha-fast 0.5 --recovery-max-fraction 0.1 "
-      "--json-out " + out);
+      "--map " + data + "/sim_world/map.yaml --scans " + data +
+          "/sim_run.scans.jsonl --mode semantic_laser --runs 10 "
+          "--particles 40000 --labels classifier --model " +
+          std::string(PACKAGE_DIR) +
+          "/models/laser_360.yaml "
+          "--estimate cluster --laser-sigma 0.5 --laser-max-corr 1.0 --laser-decimation 20 --alpha 0.5 --laser-alpha "
+          "0.2 "
+          "--recovery semantic --recovery-alpha-slow 0.05 --recovery-alpha-fast 0.5 --recovery-max-fraction 0.1 "
+          "--json-out " +
+          out);
   ASSERT_EQ(r.code, 0) << r.output;
   nlohmann::json j;
   std::ifstream in(out);

@@ -291,8 +291,8 @@ TEST(RoomSegmentation, FreeStandingFurnitureBelongsToItsRoom)
   const auto block = [&g](double x, double y, double side)
   {
     const int n = static_cast<int>(std::lround(side / RES));  // rows grow downwards, y upwards (as carve())
-    g.free(cv::Rect(static_cast<int>(std::lround(x / RES)), g.free.rows - static_cast<int>(std::lround((y + side) / RES)),
-                    n, n))
+    g.free(cv::Rect(static_cast<int>(std::lround(x / RES)),
+                    g.free.rows - static_cast<int>(std::lround((y + side) / RES)), n, n))
         .setTo(0);
   };
   block(2.0, 2.0, 0.5);

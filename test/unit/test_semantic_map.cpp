@@ -64,6 +64,30 @@ semantic_places::ObjectObservation seen(const std::string& type, double x, doubl
   return o;
 }
 
+/// config() with the shipped classifier's coarse classes: office and kitchen are both its "room".
+semantic_places::FusionConfig coarseConfig(bool require_support)
+{
+  auto c = config();
+  std::string error;
+  EXPECT_TRUE(semantic_places::ClassMap::parse("office=room,kitchen=room", &c.place_class_map, &error)) << error;
+  c.require_support = require_support;
+  return c;
+}
+
+/// 20 scans in room 2 with these probabilities of corridor, doorway, room.
+void addCoarsePlaces(SemanticMap* m, double corridor, double doorway, double room)
+{
+  semantic_places::PlaceEvidence p;
+  p.x = 7.0;
+  p.y = 2.0;
+  p.classes = {"corridor", "doorway", "room"};
+  p.probabilities = {corridor, doorway, room};
+  for (int i = 0; i < 20; ++i)
+  {
+    m->addPlace(p);
+  }
+}
+
 void expectMass(const BinaryMass& m, double h, double nh, double uh, double tol = 1e-9)
 {
   EXPECT_NEAR(m.h, h, tol);
@@ -201,21 +225,9 @@ TEST(SemanticMap, PlaceEvidenceIsTheDiscountedMeanOfTheScans)
 
 TEST(SemanticMap, CoarsePlaceClassesVoteThroughTheClassMap)
 {
-  // The shipped classifier knows corridor, doorway, room; office and kitchen are both "room".
-  auto c = config();
-  std::string error;
-  ASSERT_TRUE(semantic_places::ClassMap::parse("office=room,kitchen=room", &c.place_class_map, &error)) << error;
-  c.require_support = true;
+  auto c = coarseConfig(true);
   SemanticMap m = makeMap(c);
-  semantic_places::PlaceEvidence p;
-  p.x = 7.0;
-  p.y = 2.0;
-  p.classes = {"corridor", "doorway", "room"};
-  p.probabilities = {0.3, 0.1, 0.6};
-  for (int i = 0; i < 20; ++i)
-  {
-    m.addPlace(p);
-  }
+  addCoarsePlaces(&m, 0.3, 0.1, 0.6);
   // w = 0.25. Corridor covers only corridor: (0.25 * 0.3, 0.25 * 0.7, 0.75). Room covers office and kitchen: it
   // cannot single either out, only 1 - p(room) = 0.4 speaks against each: (0, 0.1, 0.9).
   expectMass(m.room(2)->total[2], 0.075, 0.175, 0.75, 1e-9);
@@ -227,10 +239,7 @@ TEST(SemanticMap, CoarsePlaceClassesVoteThroughTheClassMap)
   // Without it (the default) the paper's argmax takes the one class with any belief.
   c.require_support = false;
   SemanticMap paper = makeMap(c);
-  for (int i = 0; i < 20; ++i)
-  {
-    paper.addPlace(p);
-  }
+  addCoarsePlaces(&paper, 0.3, 0.1, 0.6);
   EXPECT_EQ(paper.room(2)->label, 2);
 
   // A fine classifier with the same map: its own class names cover the fusion classes (the map's target "room"
@@ -238,7 +247,9 @@ TEST(SemanticMap, CoarsePlaceClassesVoteThroughTheClassMap)
   SemanticMap fine = makeMap(config());
   c.require_support = true;
   SemanticMap fine_mapped = makeMap(c);
-  semantic_places::PlaceEvidence q = p;
+  semantic_places::PlaceEvidence q;
+  q.x = 7.0;
+  q.y = 2.0;
   q.classes = {"office", "kitchen", "corridor"};
   q.probabilities = {0.7, 0.2, 0.1};
   for (int i = 0; i < 20; ++i)
@@ -258,21 +269,10 @@ TEST(SemanticMap, CoarsePlaceClassesVoteThroughTheClassMap)
 TEST(SemanticMap, CoarseRoomEvidenceAndAnObjectDecideTogether)
 {
   // "Not a corridor" from the classifier plus a sink seen in the room: kitchen.
-  auto c = config();
+  auto c = coarseConfig(true);
   c.min_sightings = 1;
-  std::string error;
-  ASSERT_TRUE(semantic_places::ClassMap::parse("office=room,kitchen=room", &c.place_class_map, &error)) << error;
-  c.require_support = true;
   SemanticMap m = makeMap(c);
-  semantic_places::PlaceEvidence p;
-  p.x = 7.0;
-  p.y = 2.0;
-  p.classes = {"corridor", "doorway", "room"};
-  p.probabilities = {0.1, 0.0, 0.9};
-  for (int i = 0; i < 20; ++i)
-  {
-    m.addPlace(p);
-  }
+  addCoarsePlaces(&m, 0.1, 0.0, 0.9);
   EXPECT_EQ(m.room(2)->label, -1);
   m.addObject(seen("sink", 7.0, 4.0, 6.0, 4.0));
   // Kitchen: sink (0.5, 0, 0.5) (+) place (0, 0.025, 0.975): K = 0.0125, (0.4875 / 0.9875, 0.0125 / 0.9875, ...).

@@ -83,8 +83,8 @@ struct FusionConfig
    * often than not in the generated buildings (75.8 % of the visited rooms vs 64.2 % with this on, README).
    */
   bool require_support = false;
-  bool use_corridor_rules = true;                       ///< fuse the segmentation's corridor flag
-  double corridor_mass = 0.6;                           ///< c of the corridor-rule evidence
+  bool use_corridor_rules = true;  ///< fuse the segmentation's corridor flag
+  double corridor_mass = 0.6;      ///< c of the corridor-rule evidence
   /**
    * Our addition (0 = off, the paper's variant): evidence from the absence of objects. For every object type i
    * with masses that has no instance fused in an observed room, each class k gets (0, w q m_h(i, k), 1 - w q m_h)

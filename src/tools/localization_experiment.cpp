@@ -8,6 +8,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -488,6 +489,9 @@ int main(int argc, char** argv)
     }
     // ---- summary of the mode
     std::vector<double> d, u, fe, ft, t;
+    // Distance to convergence over all runs, a run that never converged counting as infinite (it needed more than
+    // the whole path): the comparison of "the distance a mode needs" that does not drop the failed runs.
+    std::vector<double> d_all;
     std::size_t ok = 0;
     nlohmann::json per_run = nlohmann::json::array();
     for (const auto& rr : results)
@@ -498,6 +502,7 @@ int main(int argc, char** argv)
         d.push_back(rr.distance_to_convergence);
         u.push_back(rr.updates_to_convergence);
       }
+      d_all.push_back(rr.success ? rr.distance_to_convergence : std::numeric_limits<double>::infinity());
       fe.push_back(rr.final_error_xy);
       ft.push_back(rr.final_error_theta * 180.0 / PI);
       t.insert(t.end(), rr.update_seconds.begin(), rr.update_seconds.end());
@@ -515,6 +520,8 @@ int main(int argc, char** argv)
     m["success_rate"] = static_cast<double>(ok) / static_cast<double>(results.size());
     m["successes"] = ok;
     m["distance_to_convergence"] = {{"median", number(quantile(d, 0.5))}, {"p90", number(quantile(d, 0.9))}};
+    // null when the median run never converged
+    m["distance_to_convergence_all_runs"] = {{"median", number(quantile(d_all, 0.5))}};
     m["updates_to_convergence"] = {{"median", number(quantile(u, 0.5))}, {"p90", number(quantile(u, 0.9))}};
     m["final_error_xy"] = {{"median", number(quantile(fe, 0.5))}, {"p90", number(quantile(fe, 0.9))}};
     m["final_error_theta_deg"] = {{"median", number(quantile(ft, 0.5))}, {"p90", number(quantile(ft, 0.9))}};
@@ -540,7 +547,7 @@ int main(int argc, char** argv)
   std::cout << std::left << std::setw(16) << "mode" << std::right << std::setw(9) << "success" << std::setw(12)
             << "dist med" << std::setw(10) << "dist p90" << std::setw(10) << "upd med" << std::setw(9) << "upd p90"
             << std::setw(11) << "err med m" << std::setw(12) << "err med deg" << std::setw(12) << "upd ms med"
-            << std::setw(11) << "upd ms p90"
+            << std::setw(11) << "upd ms p90" << std::setw(13) << "dist all med"
             << "\n";
   for (LocalizationMode mode : modes)
   {
@@ -561,7 +568,8 @@ int main(int argc, char** argv)
               << f(m["updates_to_convergence"]["median"], 0) << std::setw(9) << f(m["updates_to_convergence"]["p90"], 0)
               << std::setw(11) << f(m["final_error_xy"]["median"], 2) << std::setw(12)
               << f(m["final_error_theta_deg"]["median"], 1) << std::setw(12) << f(m["update_time_ms"]["median"], 2)
-              << std::setw(11) << f(m["update_time_ms"]["p90"], 2) << "\n";
+              << std::setw(11) << f(m["update_time_ms"]["p90"], 2) << std::setw(13)
+              << f(m["distance_to_convergence_all_runs"]["median"], 1) << "\n";
   }
   return tools::EXIT_OK;
 }

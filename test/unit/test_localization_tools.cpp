@@ -119,6 +119,19 @@ TEST(LocalizationExperimentTool, SmallRunReportsEveryMode)
     EXPECT_EQ(mode["runs"].size(), 2u);
     EXPECT_GT(mode["runs"][0]["updates"].get<int>(), 10);
     EXPECT_GT(mode["update_time_ms"]["median"].get<double>(), 0.0);
+    // Over all runs, a failed run counting as infinite: the successful runs' median when every run succeeded,
+    // null when the median run failed.
+    ASSERT_TRUE(mode.contains("distance_to_convergence_all_runs")) << mode.dump();
+    const double rate = mode["success_rate"].get<double>();
+    const auto& all = mode["distance_to_convergence_all_runs"]["median"];
+    if (rate == 1.0)
+    {
+      EXPECT_DOUBLE_EQ(all.get<double>(), mode["distance_to_convergence"]["median"].get<double>());
+    }
+    else if (rate < 0.5)
+    {
+      EXPECT_TRUE(all.is_null()) << mode.dump();
+    }
   }
   EXPECT_GT(j["path_length"].get<double>(), 5.0);
 }

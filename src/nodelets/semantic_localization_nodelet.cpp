@@ -102,6 +102,32 @@ double percentile(std::vector<double> values, double q)
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
   return values[k];
 }
+
+/// The settings cfg/SemanticLocalization.cfg exposes: each a field of the core config and of the generated one, under
+/// the same ~ parameter name (a change re-initialises the filter around the estimate, see reconfigureCb).
+struct ReconfigureField
+{
+  const char* name;
+  double SemanticLocalizerConfig::*core;
+  double SemanticLocalizationConfig::*dyn;
+};
+const ReconfigureField kReconfigureFields[] = {
+    {"odom_alpha1", &SemanticLocalizerConfig::odom_alpha1, &SemanticLocalizationConfig::odom_alpha1},
+    {"odom_alpha2", &SemanticLocalizerConfig::odom_alpha2, &SemanticLocalizationConfig::odom_alpha2},
+    {"odom_alpha3", &SemanticLocalizerConfig::odom_alpha3, &SemanticLocalizationConfig::odom_alpha3},
+    {"odom_alpha4", &SemanticLocalizerConfig::odom_alpha4, &SemanticLocalizationConfig::odom_alpha4},
+    {"semantic_alpha", &SemanticLocalizerConfig::semantic_alpha, &SemanticLocalizationConfig::semantic_alpha},
+    {"semantic_epsilon", &SemanticLocalizerConfig::semantic_epsilon, &SemanticLocalizationConfig::semantic_epsilon},
+    {"laser_alpha", &SemanticLocalizerConfig::laser_alpha, &SemanticLocalizationConfig::laser_alpha},
+    {"update_min_d", &SemanticLocalizerConfig::update_min_d, &SemanticLocalizationConfig::update_min_d},
+    {"update_min_a", &SemanticLocalizerConfig::update_min_a, &SemanticLocalizationConfig::update_min_a},
+    {"recovery_alpha_slow", &SemanticLocalizerConfig::recovery_alpha_slow,
+     &SemanticLocalizationConfig::recovery_alpha_slow},
+    {"recovery_alpha_fast", &SemanticLocalizerConfig::recovery_alpha_fast,
+     &SemanticLocalizationConfig::recovery_alpha_fast},
+    {"recovery_max_fraction", &SemanticLocalizerConfig::recovery_max_fraction,
+     &SemanticLocalizationConfig::recovery_max_fraction},
+};
 }  // namespace
 
 class SemanticLocalizationNodelet : public nodelet::Nodelet
@@ -351,15 +377,10 @@ void SemanticLocalizationNodelet::onInit()
   nomotion_srv_ = nh.advertiseService("request_nomotion_update", &SemanticLocalizationNodelet::nomotionUpdateCb, this);
   // The server reads the ~ parameters of cfg/SemanticLocalization.cfg: set them to the values in use (validated
   // above) so that a parameter left at the code's default is not replaced by the .cfg's default.
-  pnh.setParam("odom_alpha1", config_.odom_alpha1);
-  pnh.setParam("odom_alpha2", config_.odom_alpha2);
-  pnh.setParam("odom_alpha3", config_.odom_alpha3);
-  pnh.setParam("odom_alpha4", config_.odom_alpha4);
-  pnh.setParam("semantic_alpha", config_.semantic_alpha);
-  pnh.setParam("semantic_epsilon", config_.semantic_epsilon);
-  pnh.setParam("laser_alpha", config_.laser_alpha);
-  pnh.setParam("update_min_d", config_.update_min_d);
-  pnh.setParam("update_min_a", config_.update_min_a);
+  for (const ReconfigureField& f : kReconfigureFields)
+  {
+    pnh.setParam(f.name, config_.*f.core);
+  }
   reconfigure_server_ = std::make_unique<ReconfigureServer>(reconfigure_mutex_, pnh);
   reconfigure_server_->setCallback([this](semantic_places::SemanticLocalizationConfig& config, uint32_t level)
                                    { reconfigureCb(config, level); });
@@ -651,32 +672,20 @@ void SemanticLocalizationNodelet::reconfigureCb(semantic_places::SemanticLocaliz
   std::lock_guard<std::mutex> lock(mutex_);
   const SemanticLocalizerConfig previous = config_;
   SemanticLocalizerConfig next = config_;
-  next.odom_alpha1 = config.odom_alpha1;
-  next.odom_alpha2 = config.odom_alpha2;
-  next.odom_alpha3 = config.odom_alpha3;
-  next.odom_alpha4 = config.odom_alpha4;
-  next.semantic_alpha = config.semantic_alpha;
-  next.semantic_epsilon = config.semantic_epsilon;
-  next.laser_alpha = config.laser_alpha;
-  next.update_min_d = config.update_min_d;
-  next.update_min_a = config.update_min_a;
+  bool changed = false;
+  for (const ReconfigureField& f : kReconfigureFields)
+  {
+    next.*f.core = config.*f.dyn;
+    changed = changed || next.*f.core != previous.*f.core;
+  }
   const auto keep = [&]()
   {
-    config.odom_alpha1 = config_.odom_alpha1;  // the echo shows the settings in use
-    config.odom_alpha2 = config_.odom_alpha2;
-    config.odom_alpha3 = config_.odom_alpha3;
-    config.odom_alpha4 = config_.odom_alpha4;
-    config.semantic_alpha = config_.semantic_alpha;
-    config.semantic_epsilon = config_.semantic_epsilon;
-    config.laser_alpha = config_.laser_alpha;
-    config.update_min_d = config_.update_min_d;
-    config.update_min_a = config_.update_min_a;
+    for (const ReconfigureField& f : kReconfigureFields)
+    {
+      config.*f.dyn = config_.*f.core;  // the echo shows the settings in use
+    }
   };
-  if (next.odom_alpha1 == previous.odom_alpha1 && next.odom_alpha2 == previous.odom_alpha2 &&
-      next.odom_alpha3 == previous.odom_alpha3 && next.odom_alpha4 == previous.odom_alpha4 &&
-      next.semantic_alpha == previous.semantic_alpha && next.semantic_epsilon == previous.semantic_epsilon &&
-      next.laser_alpha == previous.laser_alpha && next.update_min_d == previous.update_min_d &&
-      next.update_min_a == previous.update_min_a)
+  if (!changed)
   {
     return;  // the server's first call at start, or nothing changed
   }
@@ -726,9 +735,11 @@ void SemanticLocalizationNodelet::reconfigureCb(semantic_places::SemanticLocaliz
   force_update_ = true;
   NODELET_INFO(
       "reconfigure: filter re-initialised (odom alphas %g %g %g %g, semantic alpha %g eps %g, laser alpha "
-      "%g, update %g m / %g rad), %zu particles redrawn around (%.2f, %.2f, %.2f)",
+      "%g, update %g m / %g rad, recovery rates %g / %g, max fraction %g), %zu particles redrawn around (%.2f, %.2f, "
+      "%.2f)",
       config_.odom_alpha1, config_.odom_alpha2, config_.odom_alpha3, config_.odom_alpha4, config_.semantic_alpha,
       config_.semantic_epsilon, config_.laser_alpha, config_.update_min_d, config_.update_min_a,
+      config_.recovery_alpha_slow, config_.recovery_alpha_fast, config_.recovery_max_fraction,
       localizer_.particleCount(), mean.x, mean.y, mean.theta);
   computeEstimate();
   publishEstimate(ros::Time::now());

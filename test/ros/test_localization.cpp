@@ -446,14 +446,24 @@ TEST(SemanticLocalization, ReconfigureTakesClampsAndReinitialisesAroundTheEstima
   EXPECT_DOUBLE_EQ(echoed, 0.0);
   ASSERT_TRUE(reconfigure(service, {{"update_min_d", 0.5}}, "update_min_d", &echoed));
   EXPECT_DOUBLE_EQ(echoed, 0.5);
-  // Each change re-initialised the filter and published the estimate (four: laser_alpha clamped to its value 1.0
-  // is no change), still at the initial pose.
+  // The augmented-MCL rates (the good node of localization_interface.test: semantic, 0.05, 0.5, 0.1).
+  ASSERT_TRUE(reconfigure(service, {}, "recovery_max_fraction", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.1);
+  ASSERT_TRUE(reconfigure(service, {{"recovery_alpha_fast", 0.6}}, "recovery_alpha_fast", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.6);
+  // fast <= slow with the recovery on: refused (validate()), the echo keeps the value in use, no re-initialisation.
+  ASSERT_TRUE(reconfigure(service, {{"recovery_alpha_fast", 0.01}}, "recovery_alpha_fast", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 0.6);
+  ASSERT_TRUE(reconfigure(service, {{"recovery_max_fraction", 2.0}}, "recovery_max_fraction", &echoed));
+  EXPECT_DOUBLE_EQ(echoed, 1.0);  // clamped
+  // Each change re-initialised the filter and published the estimate (six: laser_alpha clamped to its value 1.0
+  // is no change, the refused rate none), still at the initial pose.
   const ros::WallTime end2 = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (poses() < before + 4 && ros::WallTime::now() < end2)
+  while (poses() < before + 6 && ros::WallTime::now() < end2)
   {
     ros::WallDuration(0.05).sleep();
   }
-  EXPECT_GE(poses(), before + 4);
+  EXPECT_GE(poses(), before + 6);
   geometry_msgs::PoseWithCovarianceStamped::ConstPtr last;
   {
     std::lock_guard<std::mutex> lock(c.mutex_);

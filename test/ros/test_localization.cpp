@@ -182,16 +182,34 @@ TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
   ros::AsyncSpinner spinner(2);
   spinner.start();
 
-  // amcl_pose is latched and published from the start.
+  // amcl_pose is latched and published from the start. roscpp can lose a latched message when it is published while
+  // the subscriber's connection is being set up (seen here: the nodelet published at the end of its onInit, the
+  // connection was made at the same moment, and nothing arrived in 20 s, in about 1 of 6 runs of this tester). So a
+  // subscription that has a publisher but no message after 4 s is made anew; the assertion stays "within 20 s".
   const ros::WallTime start = ros::WallTime::now();
+  ros::WallTime subscribed = start;
+  int resubscriptions = 0;
   while (ros::ok() && (ros::WallTime::now() - start).toSec() < 20.0)
   {
-    std::lock_guard<std::mutex> lock(c.mutex_);
-    if (c.poses_ > 0)
     {
-      break;
+      std::lock_guard<std::mutex> lock(c.mutex_);
+      if (c.poses_ > 0)
+      {
+        break;
+      }
+    }
+    if (s2.getNumPublishers() > 0 && (ros::WallTime::now() - subscribed).toSec() > 4.0)
+    {
+      s2.shutdown();
+      s2 = nh.subscribe("/amcl_pose", 10, &Collector::pose, &c);
+      subscribed = ros::WallTime::now();
+      ++resubscriptions;
     }
     ros::WallDuration(0.05).sleep();
+  }
+  if (resubscriptions > 0)
+  {
+    std::printf("latched /amcl_pose: subscribed %d more time(s)\n", resubscriptions);
   }
   std::size_t poses_at_start = 0;
   {

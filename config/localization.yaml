@@ -75,9 +75,9 @@ resample_ess: 0.5
 # is replaced with probability 1 - w_fast / w_slow (at most recovery_max_fraction) by a pose uniform over free
 # space (recovery: uniform) or from cells of the observed place class, weighted by P(z | class) (recovery: semantic,
 # "semantic sensor resetting"; uniform when no place label is given). none | uniform | semantic. Default: none
-# (as amcl). With the experiment's settings it took global localization in look-alike buildings from 50-90 % to
-# 100 % of the runs (README); with this file's untempered laser settings, semantic / 0.05 / 0.5 / 0.1 failed the
-# shipped-bag global localization rostest in its one run (40 m off at the end), so it stays off here.
+# (as amcl). With the experiment's settings (config/localization_global.yaml) it took global localization in
+# look-alike buildings from 50-90 % to 100 % of the runs (README); whether it helps with this file's untempered laser
+# settings is not measured, so it stays off here.
 recovery: none
 # Units: 1 / update. 0 <= slow < fast <= 1 when on (Thrun: slow << fast). Defaults: 0.0, 0.0 (amcl's: 0.001, 0.1,
 # which never injected in our runs; the experiments use 0.05, 0.5)

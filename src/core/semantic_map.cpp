@@ -395,31 +395,31 @@ void SemanticMap::updateRoom(RoomState* room)
   {
     const double n = room->place_samples;
     const double w = config_.place_weight * n / (n + config_.place_n0);
-    // The classifier class covering fusion class k: its place_class_map target when the classifier has that class,
-    // else k's own name (so one map serves a coarse and a fine classifier); npos when the classifier has neither.
-    const auto covering = [this](const std::string& name)
-    {
-      const std::string& target = config_.place_class_map.apply(name);
-      auto j = std::find(place_classes_.begin(), place_classes_.end(), target);
-      if (j == place_classes_.end())
-      {
-        j = std::find(place_classes_.begin(), place_classes_.end(), name);
-      }
-      return j == place_classes_.end() ? std::string::npos : static_cast<std::size_t>(j - place_classes_.begin());
-    };
+    // The classifier class covering each fusion class: its place_class_map target when the classifier has that
+    // class, else the class's own name (so one map serves a coarse and a fine classifier); npos when neither.
+    std::vector<std::size_t> cover(m, std::string::npos);
     for (std::size_t k = 0; k < m; ++k)
     {
-      const std::size_t j = covering(masses_.classes[k]);
+      for (const std::string& name : {config_.place_class_map.apply(masses_.classes[k]), masses_.classes[k]})
+      {
+        const auto j = std::find(place_classes_.begin(), place_classes_.end(), name);
+        if (j != place_classes_.end())
+        {
+          cover[k] = static_cast<std::size_t>(j - place_classes_.begin());
+          break;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      const std::size_t j = cover[k];
       if (j == std::string::npos)
       {
         continue;  // no classifier class covers k: no evidence
       }
       const double p = room->place_sum[j] / n;
-      std::size_t sharing = 0;  // fusion classes covered by the same classifier class
-      for (const auto& other : masses_.classes)
-      {
-        sharing += covering(other) == j ? 1 : 0;
-      }
+      // fusion classes covered by the same classifier class
+      const auto sharing = static_cast<std::size_t>(std::count(cover.begin(), cover.end(), j));
       // A singleton focal set {k} supports k; a coarse one {k, ...} only its complement speaks (against k).
       room->place[k] = sharing == 1 ? BinaryMass{w * p, w * (1.0 - p), 1.0 - w}
                                     : BinaryMass{0.0, w * (1.0 - p), 1.0 - w * (1.0 - p)};

@@ -182,10 +182,10 @@ TEST(SemanticLocalization, FinalPoseMatchesGroundTruth)
   ros::AsyncSpinner spinner(2);
   spinner.start();
 
-  // amcl_pose is latched and published from the start. roscpp can lose a latched message when it is published while
-  // the subscriber's connection is being set up (seen here: the nodelet published at the end of its onInit, the
-  // connection was made at the same moment, and nothing arrived in 20 s, in about 1 of 6 runs of this tester). So a
-  // subscription that has a publisher but no message after 4 s is made anew; the assertion stays "within 20 s".
+  // amcl_pose is latched and published from the start. In about 1 of 6 runs of the global test nothing arrived in
+  // 20 s although the nodelet had published it at the end of its onInit, apparently while this subscriber's connection
+  // was being set up (a roscpp race, our reading; not reproduced in isolation). So a subscription that has a
+  // publisher but no message after 4 s is made anew; the assertion stays "within 20 s".
   const ros::WallTime start = ros::WallTime::now();
   ros::WallTime subscribed = start;
   int resubscriptions = 0;

@@ -215,3 +215,14 @@ masses:
     meeting: [0.593056, 0, 0.406944]
     printer: [0, 0.0847222, 0.915278]
     stairs: [0, 0.0847222, 0.915278]
+# Our addition: masses from the room's floor area (Eq. 10-13 with each bin as a pseudo-object), learned over
+# the room classes in places (corridor excluded: vacuous). Bins [0, e0), [e0, e1), ..., [e_last, inf) m^2.
+room_area:
+  edges: [32]
+  places: {kitchen: 90, lab: 594, meeting: 90, office: 1413, printer: 6, stairs: 45, toilet: 66}
+  incidence:
+    - [0, 1, 0.966667, 1, 0.579125, 0.688889, 1, 1]
+    - [0, 0, 0.0333333, 0, 0.420875, 0.311111, 0, 0]
+  masses:
+    - {corridor: [0, 0, 1], office: [0.109331, 0, 0.890669], kitchen: [0.0759981, 0, 0.924002], toilet: [0.109331, 0, 0.890669], lab: [0, 0.311544, 0.688456], meeting: [0, 0.20178, 0.79822], printer: [0.109331, 0, 0.890669], stairs: [0.109331, 0, 0.890669]}
+    - {corridor: [0, 0, 1], office: [0, 0.109331, 0.890669], kitchen: [0, 0.0759981, 0.924002], toilet: [0, 0.109331, 0.890669], lab: [0.311544, 0, 0.688456], meeting: [0.20178, 0, 0.79822], printer: [0, 0.109331, 0.890669], stairs: [0, 0.109331, 0.890669]}

@@ -52,6 +52,12 @@ place_class_map: "kitchen=room,lab=room,meeting=room,office=room,printer=room,st
 # (m_h > m_nh), else leave it "unknown". Off (the paper's argmax), a room with no support for any class gets the
 # most frequent class nothing speaks against. Unit: bool. Default: false
 require_support: false
+# Our addition (0: off, the paper's variant): weight w of the room-area evidence, the masses of the room's floor-area
+# bin in the ~masses file's room_area section (learn_masses --area-edges; the shipped file: one edge at 32 m^2),
+# discounted by w, for observed rooms not flagged as corridors. Labels 82.1 % of the visited rooms right against
+# 75.8 % without it (README). A mass file without room_area and a weight > 0 is a fatal error.
+# Unit: none, [0, 1]. Default: 0.0 (the code); set here: 0.5
+area_weight: 0.5
 # Use the filtered (HMM) probabilities of `place` instead of the single-scan ones. Unit: bool. Default: true
 use_filtered_place: true
 

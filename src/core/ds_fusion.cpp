@@ -451,6 +451,103 @@ bool learnMasses(const IncidenceCounts& counts, const std::vector<std::string>& 
   return true;
 }
 
+std::size_t AreaMasses::bin(double area) const
+{
+  return static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), area) - edges.begin());
+}
+
+namespace
+{
+bool checkEdges(const std::vector<double>& edges, std::string* error)
+{
+  if (edges.empty() || edges.size() > 100)
+  {
+    *error = "room area edges: 1 to 100 values are required";
+    return false;
+  }
+  for (std::size_t i = 0; i < edges.size(); ++i)
+  {
+    if (!std::isfinite(edges[i]) || edges[i] <= 0.0 || (i > 0 && edges[i] <= edges[i - 1]))
+    {
+      *error = "room area edges must be finite, > 0 and strictly ascending (m^2)";
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+bool learnAreaMasses(const std::vector<AreaSample>& rooms, const std::vector<double>& edges, const MassTable& table,
+                     double discount_n0, AreaMasses* area, std::string* error)
+{
+  if (!checkEdges(edges, error))
+  {
+    return false;
+  }
+  AreaMasses out;
+  out.edges = edges;
+  // Each bin is a pseudo-object "contained" by the rooms whose area falls in it (Eq. 10-13 unchanged).
+  IncidenceCounts counts;
+  for (const auto& r : rooms)
+  {
+    if (r.cls == "corridor" || table.classIndex(r.cls) < 0)
+    {
+      continue;
+    }
+    if (!(std::isfinite(r.area) && r.area >= 0.0))
+    {
+      *error = "room of class '" + r.cls + "': area must be finite and >= 0";
+      return false;
+    }
+    ++counts.places[r.cls];
+    ++counts.seen_in["bin" + std::to_string(out.bin(r.area))][r.cls];
+  }
+  std::vector<std::string> room_classes;
+  for (const auto& c : table.classes)
+  {
+    if (counts.places.count(c) != 0u)
+    {
+      room_classes.push_back(c);
+    }
+  }
+  if (room_classes.size() < 2)
+  {
+    *error = "room areas: at least two room classes (other than corridor) with training rooms are required";
+    return false;
+  }
+  MassTable learned;
+  if (!learnMasses(counts, room_classes, discount_n0, &learned, error))
+  {
+    return false;
+  }
+  const std::size_t m = table.classes.size();
+  for (std::size_t b = 0; b <= edges.size(); ++b)
+  {
+    std::vector<BinaryMass> per_class(m, BinaryMass::vacuous());
+    std::vector<double> inc(m, 0.0);
+    const ObjectMasses* om = learned.find("bin" + std::to_string(b));
+    for (std::size_t j = 0; j < room_classes.size(); ++j)
+    {
+      const auto k = static_cast<std::size_t>(table.classIndex(room_classes[j]));
+      if (om != nullptr)
+      {
+        per_class[k] = om->per_class[j];
+        inc[k] = learned.incidence.at("bin" + std::to_string(b))[j];
+      }
+      else
+      {
+        // No training room in this bin: a = 0 for every class, s = 0, no evidence (Eq. 10-13 give (0, 0, 1)).
+        per_class[k] = BinaryMass::vacuous();
+      }
+    }
+    out.per_bin.push_back(per_class);
+    out.incidence.push_back(inc);
+  }
+  out.places = counts.places;
+  *area = std::move(out);
+  return true;
+}
+
 // ---------------------------------------------------------------------------------------------------------------------
 namespace
 {
@@ -532,6 +629,67 @@ bool parseMassTableNode(const YAML::Node& root, const std::string& where, MassTa
         om.support = root["support"][type].as<int>();
       }
       t.objects[type] = om;
+    }
+    if (const YAML::Node ra = root["room_area"])
+    {
+      if (!ra.IsMap() || !ra["edges"] || !ra["masses"] || !ra["masses"].IsSequence())
+      {
+        return fail("room_area: a mapping with edges: [m^2, ...] and masses: [{class: [m_h, m_nh, m_uh]}, ...]");
+      }
+      AreaMasses area;
+      area.edges = ra["edges"].as<std::vector<double>>();
+      std::string why;
+      if (!checkEdges(area.edges, &why))
+      {
+        return fail("room_area." + why);
+      }
+      if (ra["masses"].size() != area.edges.size() + 1)
+      {
+        return fail("room_area.masses: expected " + std::to_string(area.edges.size() + 1) +
+                    " bins (one more than edges), got " + std::to_string(ra["masses"].size()));
+      }
+      if (ra["places"])
+      {
+        area.places = ra["places"].as<std::map<std::string, int>>();
+      }
+      if (ra["incidence"])
+      {
+        area.incidence = ra["incidence"].as<std::vector<std::vector<double>>>();
+        for (const auto& inc : area.incidence)
+        {
+          if (area.incidence.size() != area.edges.size() + 1 || inc.size() != t.classes.size())
+          {
+            return fail("room_area.incidence: one list per bin with one value per class is required");
+          }
+        }
+      }
+      std::size_t b = 0;
+      for (const auto& bin : ra["masses"])
+      {
+        const std::string at = "room_area.masses[" + std::to_string(b++) + "]";
+        if (!bin.IsMap())
+        {
+          return fail(at + ": a mapping class -> [m_h, m_nh, m_uh] is required");
+        }
+        std::vector<BinaryMass> per_class(t.classes.size(), BinaryMass::vacuous());
+        for (const auto& cm : bin)
+        {
+          const std::string cls = cm.first.as<std::string>();
+          const int k = t.classIndex(cls);
+          const auto v = cm.second.as<std::vector<double>>();
+          if (k < 0)
+          {
+            return fail(at + "." + cls + ": class not in classes");
+          }
+          if (v.size() != 3 || !BinaryMass{v[0], v[1], v[2]}.valid(1e-4))
+          {
+            return fail(at + "." + cls + ": expected [m_h, m_nh, m_uh] in [0, 1] summing to 1");
+          }
+          per_class[static_cast<std::size_t>(k)] = BinaryMass{v[0], v[1], v[2]};
+        }
+        area.per_bin.push_back(per_class);
+      }
+      t.area = std::move(area);
     }
     *table = std::move(t);
     return true;
@@ -623,6 +781,45 @@ std::string massTableYaml(const MassTable& t)
     {
       const BinaryMass& m = o.second.per_class[k];
       os << "    " << t.classes[k] << ": [" << num(m.h) << ", " << num(m.nh) << ", " << num(m.uh) << "]\n";
+    }
+  }
+  if (!t.area.empty())
+  {
+    os << "# Our addition: masses from the room's floor area (Eq. 10-13 with each bin as a pseudo-object), learned "
+          "over\n"
+          "# the room classes in places (corridor excluded: vacuous). Bins [0, e0), [e0, e1), ..., [e_last, inf) m^2.\n"
+          "room_area:\n  edges: [";
+    for (std::size_t i = 0; i < t.area.edges.size(); ++i)
+    {
+      os << (i == 0 ? "" : ", ") << num(t.area.edges[i]);
+    }
+    os << "]\n  places: {";
+    bool first_place = true;
+    for (const auto& p : t.area.places)
+    {
+      os << (first_place ? "" : ", ") << p.first << ": " << p.second;
+      first_place = false;
+    }
+    os << "}\n  incidence:\n";
+    for (const auto& inc : t.area.incidence)
+    {
+      os << "    - [";
+      for (std::size_t k = 0; k < inc.size(); ++k)
+      {
+        os << (k == 0 ? "" : ", ") << num(inc[k]);
+      }
+      os << "]\n";
+    }
+    os << "  masses:\n";
+    for (const auto& bin : t.area.per_bin)
+    {
+      os << "    - {";
+      for (std::size_t k = 0; k < t.classes.size() && k < bin.size(); ++k)
+      {
+        os << (k == 0 ? "" : ", ") << t.classes[k] << ": [" << num(bin[k].h) << ", " << num(bin[k].nh) << ", "
+           << num(bin[k].uh) << "]";
+      }
+      os << "}\n";
     }
   }
   return os.str();

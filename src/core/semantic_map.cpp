@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -99,6 +100,10 @@ bool FusionConfig::validate(std::string* error) const
   {
     return bad("absence_weight must be in [0, 1] (0: off)");
   }
+  if (!(area_weight >= 0.0 && area_weight <= 1.0))
+  {
+    return bad("area_weight must be in [0, 1] (0: off)");
+  }
   if (!(wall_margin >= 0.0) || !std::isfinite(wall_margin))
   {
     return bad("wall_margin must be finite and >= 0 (m)");
@@ -180,6 +185,7 @@ void SemanticMap::resetRoom(RoomState* room) const
   room->place.assign(m, BinaryMass::vacuous());
   room->corridor.assign(m, BinaryMass::vacuous());
   room->absence.assign(m, BinaryMass::vacuous());
+  room->size.assign(m, BinaryMass::vacuous());
   room->fused_types.clear();
   room->total.assign(m, BinaryMass::vacuous());
   room->conflict.assign(m, 0.0);
@@ -266,6 +272,18 @@ bool SemanticMap::setRooms(const cv::Mat& labels, const std::vector<int>& corrid
     r.second.centroid_x = origin_x_ + cos_yaw_ * gx - sin_yaw_ * gy;
     r.second.centroid_y = origin_y_ + sin_yaw_ * gx + cos_yaw_ * gy;
     room_cells_[r.first] = counts[r.first];
+    // Floor area as the smallest rectangle around the cells (the training rooms' areas are their wall-to-wall
+    // interiors; furniture along a wall removes free cells but not the rectangle).
+    std::vector<cv::Point2f> corners;
+    for (const auto& span : spans_[r.first])
+    {
+      for (const int row : {span[0], span[0] + 1})
+      {
+        corners.emplace_back(static_cast<float>(span[1]), static_cast<float>(row));
+        corners.emplace_back(static_cast<float>(span[2]), static_cast<float>(row));
+      }
+    }
+    r.second.area = static_cast<double>(cv::minAreaRect(corners).size.area()) * resolution_ * resolution_;
   }
   refuseAll();
   return true;
@@ -464,14 +482,25 @@ void SemanticMap::updateRoom(RoomState* room)
       }
     }
   }
+  // Room area (our addition): the learned masses of the room's area bin, discounted by area_weight.
+  room->size.assign(m, BinaryMass::vacuous());
+  if (config_.area_weight > 0.0 && !masses_.area.empty() && room->observed() && !room->is_corridor)
+  {
+    const auto& bin = masses_.area.per_bin[masses_.area.bin(room->area)];
+    for (std::size_t k = 0; k < m && k < bin.size(); ++k)
+    {
+      room->size[k] = discount(bin[k], config_.area_weight);
+    }
+  }
   coverage_used_[room->id] = room->coverage;
   for (std::size_t k = 0; k < m; ++k)
   {
-    double k1 = 0.0, k2 = 0.0, k3 = 0.0;
+    double k1 = 0.0, k2 = 0.0, k3 = 0.0, k4 = 0.0;
     const BinaryMass a = combine(config_.rule, room->objects[k], room->place[k], &k1);
     const BinaryMass b = combine(config_.rule, a, room->corridor[k], &k2);
-    room->total[k] = combine(config_.rule, b, room->absence[k], &k3);
-    room->conflict[k] = std::max(room->conflict[k], std::max(k1, std::max(k2, k3)));
+    const BinaryMass c = combine(config_.rule, b, room->absence[k], &k3);
+    room->total[k] = combine(config_.rule, c, room->size[k], &k4);
+    room->conflict[k] = std::max(room->conflict[k], std::max(std::max(k1, k2), std::max(k3, k4)));
   }
   // Decision.
   room->label = -1;

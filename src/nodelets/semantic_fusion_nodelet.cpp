@@ -225,9 +225,18 @@ bool SemanticFusionNodelet::readParameters(ros::NodeHandle& pnh)
   pnh.param("require_support", fc.require_support, fc.require_support);
   pnh.param("use_corridor_rules", fc.use_corridor_rules, fc.use_corridor_rules);
   pnh.param("corridor_mass", fc.corridor_mass, fc.corridor_mass);
+  pnh.param("area_weight", fc.area_weight, fc.area_weight);
   if (!fc.validate(&error))
   {
     NODELET_FATAL("~%s; not starting", error.c_str());
+    return false;
+  }
+  if (fc.area_weight > 0.0 && masses.area.empty())
+  {
+    NODELET_FATAL(
+        "~area_weight %.3f needs room-area masses, but %s has no room_area section (learn_masses "
+        "--area-edges); not starting",
+        fc.area_weight, masses_path.c_str());
     return false;
   }
   std::string method = "doors";

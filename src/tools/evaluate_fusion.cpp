@@ -189,6 +189,7 @@ int main(int argc, char** argv)
   args.option("model", "F", "place model: also fuse the classifier's output on the simulated scans");
   args.option("place-class-map", "SPEC",
               "fusion class -> classifier class for a coarse model (office=room,...; ~place_class_map)", "");
+  args.option("area-weight", "W", "evidence from the room's floor area (the masses' room_area section; 0: off)", "0");
   args.flag("require-support",
             "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
@@ -250,6 +251,14 @@ int main(int argc, char** argv)
   }
   fc.use_corridor_rules = !args.has("no-corridor-rules");
   fc.require_support = args.has("require-support");
+  if (!args.getDouble("area-weight", &fc.area_weight) || !(fc.area_weight >= 0.0) || fc.area_weight > 1.0)
+  {
+    return bad("--area-weight must be in [0, 1]");
+  }
+  if (fc.area_weight > 0.0 && masses.area.empty())
+  {
+    return bad(args.get("masses") + ": --area-weight needs a room_area section (learn_masses --area-edges)");
+  }
   if (!sp::ClassMap::fromArgument(args.get("place-class-map"), &fc.place_class_map, &error))
   {
     return bad("--place-class-map: " + error);
@@ -492,6 +501,7 @@ int main(int argc, char** argv)
                    {"place_model", use_model ? args.get("model") : ""},
                    {"corridor_rules", fc.use_corridor_rules},
                    {"require_support", fc.require_support},
+                   {"area_weight", fc.area_weight},
                    {"place_class_map", fc.place_class_map.toString()},
                    {"duration", duration}};
   if (args.has("json"))

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <iostream>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,15 @@ namespace tools = semantic_places::tools;
 namespace
 {
 /// Adds the places of a world: every room (and the corridor, room 0) is one place of its type.
-void countWorld(const sp::World& world, sp::IncidenceCounts* counts)
+void countWorld(const sp::World& world, sp::IncidenceCounts* counts, std::vector<sp::AreaSample>* areas)
 {
+  for (const auto& room : world.rooms)
+  {
+    if (room.id != 0 && room.interior.size() == 1)
+    {
+      areas->push_back(sp::AreaSample{room.type, room.interior.front().area()});
+    }
+  }
   std::vector<std::set<std::string>> seen(world.rooms.size());
   for (const auto& o : world.objects)
   {
@@ -111,6 +119,8 @@ int main(int argc, char** argv)
   args.option("classes", "a,b,c", "the frame (default: every class with training places, in class-id order)");
   args.option("discount-n0", "N", "discount masses by n / (n + N), n the places containing the object (0: paper)", "0");
   args.option("counts-out", "F", "also write the incidence counts here");
+  args.option("area-edges", "e1,e2,...",
+              "also learn room-area masses (our addition) over the bins [0, e1), [e1, e2), ... m^2 (worlds or seeds)");
   args.option("out", "F", "output ds_masses.yaml", "", false, true);
   int code = 0;
   if (!args.parse(argc, argv, &code))
@@ -133,6 +143,28 @@ int main(int argc, char** argv)
     return bad("--discount-n0 must be a number >= 0");
   }
   sp::IncidenceCounts counts;
+  std::vector<sp::AreaSample> areas;
+  std::vector<double> area_edges;
+  for (const auto& e : splitComma(args.get("area-edges")))
+  {
+    try
+    {
+      std::size_t used = 0;
+      area_edges.push_back(std::stod(e, &used));
+      if (used != e.size())
+      {
+        throw std::invalid_argument(e);
+      }
+    }
+    catch (const std::exception&)
+    {
+      return bad("--area-edges: expected numbers separated by commas (m^2), got '" + e + "'");
+    }
+  }
+  if (!area_edges.empty() && args.has("counts"))
+  {
+    return bad("--area-edges needs room areas: use --worlds or --seeds");
+  }
   std::string source;
   std::string error;
   if (args.has("counts"))
@@ -153,7 +185,7 @@ int main(int argc, char** argv)
       {
         return bad(error);
       }
-      countWorld(world, &counts);
+      countWorld(world, &counts, &areas);
       std::cout << "[" << i + 1 << "/" << dirs.size() << "] " << dirs[i] << ": " << world.rooms.size() << " places, "
                 << world.objects.size() << " objects\n";
     }
@@ -195,7 +227,7 @@ int main(int argc, char** argv)
       {
         return bad("seed " + std::to_string(seed) + ": " + error);
       }
-      countWorld(world, &counts);
+      countWorld(world, &counts, &areas);
       if ((seed - a + 1) % 10 == 0 || seed == b)
       {
         std::cout << "[" << seed - a + 1 << "/" << b - a + 1 << "] worlds generated\n";
@@ -228,6 +260,10 @@ int main(int argc, char** argv)
     return bad((args.has("counts") ? args.get("counts") + ": " : std::string()) + error);
   }
   table.source = source;
+  if (!area_edges.empty() && !sp::learnAreaMasses(areas, area_edges, table, n0, &table.area, &error))
+  {
+    return bad(error);
+  }
   if (args.has("counts-out") && !sp::writeFileAtomic(args.get("counts-out"), sp::incidenceCountsYaml(counts), &error))
   {
     std::cerr << "learn_masses: " << error << "\n";
@@ -243,6 +279,11 @@ int main(int argc, char** argv)
   {
     std::cout << " " << c << " (" << table.places[c] << " places)";
   }
-  std::cout << "\n" << table.objects.size() << " object types -> " << args.get("out") << "\n";
+  std::cout << "\n" << table.objects.size() << " object types";
+  if (!table.area.empty())
+  {
+    std::cout << ", " << table.area.per_bin.size() << " room-area bins (" << areas.size() << " rooms)";
+  }
+  std::cout << " -> " << args.get("out") << "\n";
   return tools::EXIT_OK;
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rviz renders the semantic map: run under xvfb-run by test/rostest/semantic_map_rviz.test.
 
-1. /labels carries, for at least one room, a text marker "<class> <n>%" and an outline in that class's colour.
+1. /labels carries, for at least one room, a text marker "<class> <n>%" and an outline in that class's colour (a
+   colour, not a grey or white, which the map itself is drawn in); the latest message's colours are counted.
 2. rviz with ~config: screenshots (import -window root) every 2 s until the colours of the labelled classes (outline
    and text are drawn opaque) cover at least ~min_class_pixels pixels; rviz must still be running then.
 3. Control: rviz with the same config, the MarkerArray display disabled, as long as run 2 took plus 4 s: the label
@@ -39,27 +40,42 @@ class SemanticMapRviz(rviz_screenshot.RvizScreenshotTest):
         config = rospy.get_param('~config')
         min_pixels = rospy.get_param('~min_class_pixels', 100)
 
-        # 1. A labelled room in /labels.
-        msgs = []
-        sub = rospy.Subscriber('/labels', MarkerArray, msgs.append)
-        deadline = time.time() + 30.0
-        colours = set()
-        while time.time() < deadline and not colours:
-            for m in list(msgs):
+        # 1. A labelled room in /labels. Labels change as evidence arrives (the bag keeps playing), so the colours
+        #    counted below are those of the latest message, not of the first.
+        latest = []
+        sub = rospy.Subscriber('/labels', MarkerArray, latest.append)
+
+        def label_colours():
+            found = set()
+            for m in latest[-1:]:
                 texts = {k.id: k for k in m.markers if k.ns == 'text' and k.text != 'unknown'}
                 for k in m.markers:
                     if k.ns == 'outline' and k.id in texts:
                         self.assertEqual(k.type, Marker.LINE_STRIP)
                         self.assertEqual(k.header.frame_id, 'map')
                         self.assertRegex(texts[k.id].text, r'^[a-z_]+ \d{1,3}%$')
-                        colours.add(tuple(int(round(255 * v)) for v in (k.color.r, k.color.g, k.color.b)))
+                        rgb = tuple(int(round(255 * v)) for v in (k.color.r, k.color.g, k.color.b))
+                        # Grey and white classes (stairs, printer, ...) look like the map's own cells: not counted.
+                        if max(rgb) - min(rgb) > 60:
+                            found.add(rgb)
+            return found
+
+        deadline = time.time() + 30.0
+        while time.time() < deadline and not label_colours():
             time.sleep(0.2)
-        sub.unregister()
-        self.assertTrue(colours, 'no labelled room with an outline in /labels within 30 s')
+        self.assertTrue(label_colours(), 'no room labelled with a coloured class in /labels within 30 s')
 
         # 2. rviz with the shipped config.
-        count, shot, elapsed = self.shootUntil(config, 'semantic_map_rviz.png', lambda p: colour_pixels(p, colours),
+        used = {}
+
+        def count_now(png):
+            used['colours'] = label_colours()
+            return colour_pixels(png, used['colours'])
+
+        count, shot, elapsed = self.shootUntil(config, 'semantic_map_rviz.png', count_now,
                                                lambda c: c >= 2 * min_pixels, 20.0)
+        colours = used['colours']
+        sub.unregister()
         rospy.loginfo('labels shot %s after %.1f s: %d pixels of %s', shot, elapsed, count, sorted(colours))
 
         # 3. Control: the same config without the marker display.

@@ -337,3 +337,87 @@ TEST(MassLearning, RejectsMalformedTables)
   EXPECT_FALSE(semantic_places::loadMassTable("/nonexistent/ds_masses.yaml", &t, &error));
   EXPECT_NE(error.find("/nonexistent/ds_masses.yaml"), std::string::npos);
 }
+
+TEST(AreaMasses, LearnsAreaBinsAsPseudoObjectsByEq10To13)
+{
+  semantic_places::MassTable table;
+  table.classes = {"corridor", "office", "lab"};
+  // Offices: two rooms below 16 m^2, two in [16, 32); labs: one in [16, 32), one above 32; the corridor is ignored.
+  const std::vector<semantic_places::AreaSample> rooms = {{"office", 10.0},    {"office", 12.0}, {"office", 20.0},
+                                                          {"office", 22.0},    {"lab", 20.0},    {"lab", 40.0},
+                                                          {"corridor", 500.0}, {"kitchen", 18.0}};
+  semantic_places::AreaMasses area;
+  std::string error;
+  ASSERT_TRUE(semantic_places::learnAreaMasses(rooms, {16.0, 32.0}, table, 0.0, &area, &error)) << error;
+  ASSERT_EQ(area.per_bin.size(), 3u);
+  EXPECT_EQ(area.places.at("office"), 4);
+  EXPECT_EQ(area.places.count("corridor"), 0u);
+  EXPECT_EQ(area.places.count("kitchen"), 0u);  // not a class of the table
+  // Bin 0: a = (0.5, 0) over (office, lab), s = 0.25 (Eq. 10): office (0.25, 0, 0.75) (Eq. 12), lab (0, 0.25, 0.75)
+  // (Eq. 13); the corridor stays vacuous.
+  expectMass(area.per_bin[0][0], 0.0, 0.0, 1.0, 0.0);
+  expectMass(area.per_bin[0][1], 0.25, 0.0, 0.75, 1e-12);
+  expectMass(area.per_bin[0][2], 0.0, 0.25, 0.75, 1e-12);
+  // Bin 1: a = (0.5, 0.5) = s: no evidence either way.
+  expectMass(area.per_bin[1][1], 0.0, 0.0, 1.0, 1e-12);
+  expectMass(area.per_bin[1][2], 0.0, 0.0, 1.0, 1e-12);
+  // Bin 2: a = (0, 0.5).
+  expectMass(area.per_bin[2][1], 0.0, 0.25, 0.75, 1e-12);
+  expectMass(area.per_bin[2][2], 0.25, 0.0, 0.75, 1e-12);
+  EXPECT_NEAR(area.incidence[2][2], 0.5, 1e-12);
+  // Bins are [0, 16), [16, 32), [32, inf).
+  EXPECT_EQ(area.bin(15.99), 0u);
+  EXPECT_EQ(area.bin(16.0), 1u);
+  EXPECT_EQ(area.bin(32.0), 2u);
+  EXPECT_EQ(area.bin(1e6), 2u);
+
+  // Round trip through the ds_masses YAML.
+  table.places = {{"corridor", 1}, {"office", 4}, {"lab", 2}};
+  table.area = area;
+  semantic_places::MassTable back;
+  ASSERT_TRUE(semantic_places::parseMassTable(semantic_places::massTableYaml(table), &back, &error)) << error;
+  ASSERT_EQ(back.area.per_bin.size(), 3u);
+  EXPECT_EQ(back.area.edges, (std::vector<double>{16.0, 32.0}));
+  expectMass(back.area.per_bin[2][2], 0.25, 0.0, 0.75, 1e-9);
+  EXPECT_NEAR(back.area.incidence[0][1], 0.5, 1e-9);
+  EXPECT_EQ(back.area.places.at("lab"), 2);
+}
+
+TEST(AreaMasses, RejectsBadEdgesRoomsAndSections)
+{
+  semantic_places::MassTable table;
+  table.classes = {"office", "lab"};
+  semantic_places::AreaMasses area;
+  std::string error;
+  const std::vector<semantic_places::AreaSample> rooms = {{"office", 10.0}, {"lab", 40.0}};
+  EXPECT_FALSE(semantic_places::learnAreaMasses(rooms, {}, table, 0.0, &area, &error));
+  EXPECT_FALSE(semantic_places::learnAreaMasses(rooms, {32.0, 16.0}, table, 0.0, &area, &error));
+  EXPECT_NE(error.find("ascending"), std::string::npos);
+  EXPECT_FALSE(semantic_places::learnAreaMasses(rooms, {-1.0}, table, 0.0, &area, &error));
+  EXPECT_FALSE(semantic_places::learnAreaMasses({{"office", 10.0}}, {16.0}, table, 0.0, &area, &error));
+  EXPECT_NE(error.find("two room classes"), std::string::npos);
+  EXPECT_FALSE(semantic_places::learnAreaMasses({{"office", 10.0}, {"lab", NAN}}, {16.0}, table, 0.0, &area, &error));
+
+  semantic_places::MassTable t;
+  const std::string head =
+      "format: semantic_places/ds_masses\nformat_version: 1\nclasses: [a, b]\n"
+      "masses: {x: {a: [0.5, 0, 0.5]}}\n";
+  EXPECT_TRUE(semantic_places::parseMassTable(head, &t, &error)) << error;
+  EXPECT_TRUE(t.area.empty());  // the section is optional
+  EXPECT_FALSE(
+      semantic_places::parseMassTable(head + "room_area: {edges: [16], masses: [{a: [0, 0, 1]}]}\n", &t, &error));
+  EXPECT_NE(error.find("2 bins"), std::string::npos);
+  EXPECT_FALSE(semantic_places::parseMassTable(
+      head + "room_area: {edges: [16], masses: [{a: [0, 0, 1]}, {c: [0, 0, 1]}]}\n", &t, &error));
+  EXPECT_NE(error.find("room_area.masses[1].c"), std::string::npos);
+  EXPECT_FALSE(semantic_places::parseMassTable(
+      head + "room_area: {edges: [16], masses: [{a: [0.9, 0.9, 1]}, {b: [0, 0, 1]}]}\n", &t, &error));
+  EXPECT_FALSE(semantic_places::parseMassTable(
+      head + "room_area: {edges: [0], masses: [{a: [0, 0, 1]}, {b: [0, 0, 1]}]}\n", &t, &error));
+  EXPECT_TRUE(semantic_places::parseMassTable(
+      head + "room_area: {edges: [16], masses: [{a: [0.3, 0, 0.7]}, {b: [0, 0.2, 0.8]}]}\n", &t, &error))
+      << error;
+  EXPECT_EQ(t.area.bin(20.0), 1u);
+  expectMass(t.area.per_bin[1][1], 0.0, 0.2, 0.8, 1e-12);
+  expectMass(t.area.per_bin[1][0], 0.0, 0.0, 1.0, 0.0);
+}

@@ -112,3 +112,69 @@ TEST_F(FusionTools, VerboseListsEachVisitedRoomsObjects)
   EXPECT_NE(r.output.find("; objects in the world:"), std::string::npos) << r.output;
   EXPECT_TRUE(r.output.find("+") != std::string::npos || r.output.find("-\n") != std::string::npos) << r.output;
 }
+
+TEST_F(FusionTools, LearnsRoomAreaMassesOnlyFromWorlds)
+{
+  const std::string masses = dir_ + "/ds_masses.yaml";
+  ToolResult r = runTool("learn_masses", "--seeds 1000:1001 --area-edges 32 --out " + masses);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 room-area bins"), std::string::npos) << r.output;
+  semantic_places::MassTable t;
+  std::string error;
+  ASSERT_TRUE(semantic_places::loadMassTable(masses, &t, &error)) << error;
+  ASSERT_EQ(t.area.per_bin.size(), 2u);
+  EXPECT_EQ(t.area.places.count("corridor"), 0u);
+  // Offices of the default style are at most 32 m^2: the large bin speaks against them.
+  const auto office = static_cast<std::size_t>(t.classIndex("office"));
+  EXPECT_GT(t.area.per_bin[1][office].nh, 0.0);
+  EXPECT_EQ(t.area.per_bin[1][office].h, 0.0);
+
+  const std::string other = dir_ + "/other.yaml";
+  r = runTool("learn_masses", "--seeds 1000:1001 --area-edges 32,16 --out " + other);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("ascending"), std::string::npos) << r.output;
+  r = runTool("learn_masses", "--seeds 1000:1001 --area-edges 3x --out " + other);
+  EXPECT_EQ(r.code, 2);
+  const std::string counts = dir_ + "/counts.yaml";
+  std::ofstream(counts) << "places: {a: 2, b: 2}\nseen_in: {x: {a: 1}}\n";
+  r = runTool("learn_masses", "--counts " + counts + " --area-edges 32 --out " + other);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--worlds or --seeds"), std::string::npos) << r.output;
+  EXPECT_FALSE(fileExists(other));
+  // A weight without a room_area section is refused, naming the file.
+  const std::string plain = dir_ + "/plain.yaml";
+  ASSERT_EQ(runTool("learn_masses", "--seeds 1000:1000 --out " + plain).code, 0);
+  r = runTool("evaluate_fusion", "--seeds 1:1 --duration 10 --masses " + plain + " --area-weight 0.5");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("plain.yaml"), std::string::npos) << r.output;
+}
+
+// The room-area evidence (our addition) with the shipped masses and the shipped fusion settings, on ten unseen
+// buildings (seeds 1-10; the edge and the weight were chosen on seeds 11-20): README "Measured (fusion)".
+TEST_F(FusionTools, RoomAreaEvidenceLabelsMoreVisitedRoomsRight)
+{
+  const std::string masses = std::string(PACKAGE_DIR) + "/config/ds_masses.yaml";
+  const std::string model = std::string(PACKAGE_DIR) + "/models/laser_360.yaml";
+  const std::string common = "--seeds 1:10 --duration 600 --masses " + masses + " --model " + model +
+                             " --decision pignistic --min-object-mass 0.1 --place-class-map "
+                             "kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room";
+  int correct[2] = {0, 0};
+  for (int with_area = 0; with_area < 2; ++with_area)
+  {
+    const std::string json = dir_ + "/area" + std::to_string(with_area) + ".json";
+    const ToolResult r =
+        runTool("evaluate_fusion", common + " --area-weight " + (with_area ? "0.5" : "0") + " --json-out " + json);
+    ASSERT_EQ(r.code, 0) << r.output;
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    correct[with_area] = j.at("correct").get<int>();
+    // Rooms never observed keep m_uh = 1 either way (the area speaks only for observed rooms).
+    EXPECT_GE(j.at("unvisited_vacuous").get<int>(), j.at("unobserved_rooms").get<int>() - 20);
+    if (with_area)
+    {
+      EXPECT_GE(j.at("accuracy").get<double>(), 0.80) << r.output;
+    }
+  }
+  // Measured: 72 -> 78 of 95.
+  EXPECT_GE(correct[1], correct[0] + 4);
+}

@@ -497,3 +497,48 @@ TEST(SemanticMap, AbsentObjectsCountAgainstTheirClassesByCoverage)
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("absence_weight"), std::string::npos) << error;
 }
+
+TEST(SemanticMap, RoomAreaEvidenceSpeaksForObservedRoomsOnly)
+{
+  semantic_places::MassTable t = table();
+  // Below 20 m^2 for office, above for kitchen (the corridor's entries vacuous, as learnAreaMasses() leaves them).
+  t.area.edges = {20.0};
+  t.area.per_bin = {{{0.2, 0.0, 0.8}, {0.0, 0.2, 0.8}, BinaryMass::vacuous()},
+                    {{0.0, 0.3, 0.7}, {0.3, 0.0, 0.7}, BinaryMass::vacuous()}};
+  auto c = coarseConfig(false);
+  c.area_weight = 0.5;
+  std::string error;
+  SemanticMap m(t, c);
+  ASSERT_TRUE(m.setRooms(labels(), {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+  // Room 1: 5.0 x 2.5 m; room 2: 4.9 x 5.0 m (the rectangle around the cells).
+  EXPECT_NEAR(m.room(1)->area, 12.5, 1e-4);
+  EXPECT_NEAR(m.room(2)->area, 24.5, 1e-4);
+  addCoarsePlaces(&m, 0.1, 0.0, 0.9);
+  // Room 2: kitchen = place (0, 0.025, 0.975) (+) area (0.15, 0, 0.85), K = 0.025 * 0.15.
+  const double k = 1.0 - 0.025 * 0.15;
+  expectMass(m.room(2)->size[1], 0.15, 0.0, 0.85, 1e-12);
+  expectMass(m.room(2)->total[1], 0.975 * 0.15 / k, 0.025 * 0.85 / k, 0.975 * 0.85 / k, 1e-9);
+  expectMass(m.room(2)->size[0], 0.0, 0.15, 0.85, 1e-12);
+  EXPECT_EQ(m.room(2)->label, 1);
+  // Room 1 was never observed: its area says nothing.
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    expectMass(m.room(1)->total[i], 0.0, 0.0, 1.0, 0.0);
+  }
+  // Off (the default), the same scans give belief to the corridor only (0.025), which the decision by belief takes.
+  c.area_weight = 0.0;
+  SemanticMap off(t, c);
+  ASSERT_TRUE(off.setRooms(labels(), {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+  addCoarsePlaces(&off, 0.1, 0.0, 0.9);
+  expectMass(off.room(2)->size[1], 0.0, 0.0, 1.0, 0.0);
+  EXPECT_EQ(off.room(2)->label, 2);
+  // A room the corridor rules flag gets no area evidence (the masses were learned over rooms).
+  c.area_weight = 0.5;
+  SemanticMap flagged(t, c);
+  ASSERT_TRUE(flagged.setRooms(labels(), {2}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+  addCoarsePlaces(&flagged, 0.1, 0.0, 0.9);
+  expectMass(flagged.room(2)->size[1], 0.0, 0.0, 1.0, 0.0);
+  c.area_weight = 1.5;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("area_weight"), std::string::npos);
+}

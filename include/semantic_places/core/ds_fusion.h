@@ -130,10 +130,32 @@ struct ObjectMasses
 };
 
 /**
+ * Our addition (not in the paper): masses from the room's floor area, learned by the same Eq. 10-13 with each area
+ * bin as a pseudo-object that a room "contains" when its area falls in the bin. Learned over the room classes only
+ * (the corridor is one place per building, its size says nothing about rooms): the corridor's entries are vacuous.
+ * Bins: [0, edges[0]), [edges[0], edges[1]), ..., [edges.back(), inf), m^2.
+ */
+struct AreaMasses
+{
+  std::vector<double> edges;                     ///< m^2, ascending, > 0
+  std::vector<std::vector<BinaryMass>> per_bin;  ///< edges.size() + 1 bins, per class of MassTable::classes
+  std::map<std::string, int> places;             ///< training rooms per class the bins were learned from
+  std::vector<std::vector<double>> incidence;    ///< per bin, per class: fraction of the class's rooms in the bin
+
+  bool empty() const
+  {
+    return per_bin.empty();
+  }
+  /// The bin of an area (m^2).
+  std::size_t bin(double area) const;
+};
+
+/**
  * Learned object masses: for each object type i and class k the triple (m_h^i, m_nh^i, m_uh^i) of Eq. 10-13.
  * File format (config/ds_masses.yaml): `format: semantic_places/ds_masses`, `format_version: 1`, `classes: [...]`,
  * `places: {class: number of training places}`, `incidence: {object: [a per class]}`, `masses: {object: {class:
- * [m_h, m_nh, m_uh]}}`, `source`, `discount_n0`.
+ * [m_h, m_nh, m_uh]}}`, `source`, `discount_n0`; optionally `room_area` (AreaMasses: `edges`, `places`,
+ * `incidence` and `masses`, one `{class: [m_h, m_nh, m_uh]}` per bin).
  */
 struct MassTable
 {
@@ -143,6 +165,7 @@ struct MassTable
   std::map<std::string, std::vector<double>> incidence;  ///< a_i^k, as learned
   double discount_n0 = 0.0;                              ///< 0: plain Eq. 10-13; > 0: discounted by n / (n + n0)
   std::string source;                                    ///< free text: what the table was learned from
+  AreaMasses area;                                       ///< room-area masses (optional `room_area` section)
 
   /// Index of a class name, -1 when absent.
   int classIndex(const std::string& name) const;
@@ -171,6 +194,22 @@ struct IncidenceCounts
  */
 bool learnMasses(const IncidenceCounts& counts, const std::vector<std::string>& classes, double discount_n0,
                  MassTable* table, std::string* error);
+
+/// A training room: its class and floor area (m^2).
+struct AreaSample
+{
+  std::string cls;
+  double area = 0.0;
+};
+
+/**
+ * Room-area masses (AreaMasses): Eq. 10-13 over the area bins as pseudo-objects, for the classes of `table` other
+ * than "corridor" that have rooms in `rooms` (M = their number in Eq. 10); rooms of other classes are ignored.
+ * @param discount_n0 as learnMasses() (n: the rooms in the bin).
+ * @return false with a reason (edges not ascending and > 0, no room of a table class, ...).
+ */
+bool learnAreaMasses(const std::vector<AreaSample>& rooms, const std::vector<double>& edges, const MassTable& table,
+                     double discount_n0, AreaMasses* area, std::string* error);
 
 /// Reads a ds_masses.yaml; false with "<path>: <problem>" in *error (bad format, masses not summing to 1, ...).
 bool loadMassTable(const std::string& path, MassTable* table, std::string* error);

@@ -16,8 +16,8 @@
  *    corridor gets (c, 0, 1 - c) for class corridor and (0, c, 1 - c) for every other class; a room (0, c, 1 - c)
  *    for corridor. Applied only to rooms with at least one observation, so that a room never observed keeps
  *    m_uh = 1 for every class.
- * A room's state per class is objects (+) place (+) corridor (+) absence (absence_weight > 0, our addition) under
- * the chosen rule (Eq. 5-9 or Yager).
+ * A room's state per class is objects (+) place (+) corridor (+) absence (absence_weight > 0) (+) size
+ * (area_weight > 0; both our additions) under the chosen rule (Eq. 5-9 or Yager).
  *
  * Grids: the room-id image follows the image convention of room_segmentation.h (row 0 at the top); the layers are
  * in nav_msgs/OccupancyGrid order (row 0 at the bottom, y increasing), int8 round(100 p), -1 outside every room.
@@ -92,6 +92,13 @@ struct FusionConfig
    * been there, turned against k and discounted by the chance it would have been seen.
    */
   double absence_weight = 0.0;
+  /**
+   * Our addition (0 = off, the paper's variant): weight w of the room-area evidence (MassTable::area, learned by
+   * learn_masses --area-edges): an observed room not flagged as a corridor gets its area bin's masses discounted by
+   * w. The area is that of the smallest rectangle around the room's cells (furniture along a wall does not shrink
+   * it). Needs a mass table with a room_area section.
+   */
+  double area_weight = 0.0;
   std::size_t max_place_samples = 200000;  ///< oldest place samples are dropped beyond this
 
   /// False with a reason naming the field when a value is out of range.
@@ -143,9 +150,11 @@ struct RoomState
   std::vector<BinaryMass> place;         ///< per class: place classifier evidence
   std::vector<BinaryMass> corridor;      ///< per class: corridor-rule evidence
   std::vector<BinaryMass> absence;       ///< per class: evidence from absent objects (absence_weight > 0)
+  std::vector<BinaryMass> size;          ///< per class: room-area evidence (area_weight > 0)
+  double area = 0.0;                     ///< m^2, the smallest rectangle around the room's cells
   double coverage = 0.0;                 ///< fraction of the room's cells inside a camera view so far (addCameraView())
   std::vector<std::string> fused_types;  ///< object types with an instance fused into the room
-  std::vector<BinaryMass> total;         ///< per class: objects (+) place (+) corridor (+) absence
+  std::vector<BinaryMass> total;         ///< per class: objects (+) place (+) corridor (+) absence (+) size
   std::vector<double> conflict;          ///< per class: largest conflict K of any combination so far
   int label = -1;                        ///< decided class index, -1 unknown
   double label_score = 0.0;              ///< the decision's value (Bel, BetP or full-frame BetP)

@@ -525,20 +525,14 @@ bool learnAreaMasses(const std::vector<AreaSample>& rooms, const std::vector<dou
   {
     std::vector<BinaryMass> per_class(m, BinaryMass::vacuous());
     std::vector<double> inc(m, 0.0);
-    const ObjectMasses* om = learned.find("bin" + std::to_string(b));
-    for (std::size_t j = 0; j < room_classes.size(); ++j)
+    // A bin without training rooms has a = 0 for every class, s = 0: Eq. 10-13 give (0, 0, 1), left vacuous.
+    const std::string key = "bin" + std::to_string(b);
+    const ObjectMasses* om = learned.find(key);
+    for (std::size_t j = 0; om != nullptr && j < room_classes.size(); ++j)
     {
       const auto k = static_cast<std::size_t>(table.classIndex(room_classes[j]));
-      if (om != nullptr)
-      {
-        per_class[k] = om->per_class[j];
-        inc[k] = learned.incidence.at("bin" + std::to_string(b))[j];
-      }
-      else
-      {
-        // No training room in this bin: a = 0 for every class, s = 0, no evidence (Eq. 10-13 give (0, 0, 1)).
-        per_class[k] = BinaryMass::vacuous();
-      }
+      per_class[k] = om->per_class[j];
+      inc[k] = learned.incidence.at(key)[j];
     }
     out.per_bin.push_back(per_class);
     out.incidence.push_back(inc);
@@ -655,12 +649,12 @@ bool parseMassTableNode(const YAML::Node& root, const std::string& where, MassTa
       if (ra["incidence"])
       {
         area.incidence = ra["incidence"].as<std::vector<std::vector<double>>>();
-        for (const auto& inc : area.incidence)
+        const bool bins_ok = area.incidence.empty() || area.incidence.size() == area.edges.size() + 1;
+        const std::size_t classes = t.classes.size();
+        if (!bins_ok || std::any_of(area.incidence.begin(), area.incidence.end(),
+                                    [classes](const std::vector<double>& inc) { return inc.size() != classes; }))
         {
-          if (area.incidence.size() != area.edges.size() + 1 || inc.size() != t.classes.size())
-          {
-            return fail("room_area.incidence: one list per bin with one value per class is required");
-          }
+          return fail("room_area.incidence: one list per bin with one value per class is required");
         }
       }
       std::size_t b = 0;

@@ -28,6 +28,9 @@ namespace
 /// Adds the places of a world: every room (and the corridor, room 0) is one place of its type.
 void countWorld(const sp::World& world, sp::IncidenceCounts* counts, std::vector<sp::AreaSample>* areas)
 {
+  // Room areas for --area-edges: rooms of one interior rectangle (all 2304 rooms behind the shipped masses). A room
+  // of several rectangles is left out: the sum of its rectangles is not the run-time area (the smallest rectangle
+  // around its cells, SemanticMap::setRooms()).
   for (const auto& room : world.rooms)
   {
     if (room.id != 0 && room.interior.size() == 1)

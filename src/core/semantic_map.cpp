@@ -108,6 +108,10 @@ bool FusionConfig::validate(std::string* error) const
   {
     return bad("wall_margin must be finite and >= 0 (m)");
   }
+  if (!(sight_line_search >= 0.0) || !(sight_line_search <= 10.0))
+  {
+    return bad("sight_line_search must be in [0, 10] (m)");
+  }
   if (!(snap_radius >= 0.0) || !(snap_radius <= 10.0))
   {
     return bad("snap_radius must be in [0, 10] (m)");
@@ -316,25 +320,43 @@ const RoomState* SemanticMap::room(int id) const
 
 int SemanticMap::roomOfObject(double x, double y, bool has_sensor, double sx, double sy) const
 {
-  if (has_sensor && config_.wall_margin > 0.0)
+  const double dx = x - sx;
+  const double dy = y - sy;
+  const double d = has_sensor ? std::hypot(dx, dy) : 0.0;
+  if (d > 1e-6 && config_.wall_margin > 0.0)
   {
-    const double dx = x - sx;
-    const double dy = y - sy;
-    const double d = std::hypot(dx, dy);
-    if (d > 1e-6)
+    // Range noise puts an object on a wall behind it: look a little back towards the camera first.
+    const double back = std::min(config_.wall_margin, d);
+    const int id = roomAt(x - dx / d * back, y - dy / d * back);
+    if (id > 0)
     {
-      const double back = std::min(config_.wall_margin, d);
-      const int id = roomAt(x - dx / d * back, y - dy / d * back);
-      if (id > 0)
-      {
-        return id;
-      }
+      return id;
     }
   }
   const int id = roomAt(x, y);
-  if (id > 0 || config_.snap_radius <= 0.0)
+  if (id > 0)
   {
     return id;
+  }
+  if (d > 1e-6 && config_.sight_line_search > 0.0)
+  {
+    // On furniture (a bench 0.9 m deep) the object's cells belong to no room, and the nearest room cell in any
+    // direction may be the neighbour's behind a thin wall. The camera saw it, so the first room cell along the line
+    // of sight is the room it stands in.
+    const double reach = std::min(config_.sight_line_search, d);
+    const double step = 0.5 * resolution_;
+    for (double t = std::min(config_.wall_margin, d) + step; t <= reach; t += step)
+    {
+      const int on_line = roomAt(x - dx / d * t, y - dy / d * t);
+      if (on_line > 0)
+      {
+        return on_line;
+      }
+    }
+  }
+  if (config_.snap_radius <= 0.0)
+  {
+    return 0;
   }
   // Nearest room cell within snap_radius.
   const int n = static_cast<int>(std::ceil(config_.snap_radius / resolution_));

@@ -210,6 +210,7 @@ bool SemanticFusionNodelet::readParameters(ros::NodeHandle& pnh)
   pnh.param("association_radius", fc.association_radius, fc.association_radius);
   pnh.param("min_sightings", fc.min_sightings, fc.min_sightings);
   pnh.param("wall_margin", fc.wall_margin, fc.wall_margin);
+  pnh.param("sight_line_search", fc.sight_line_search, fc.sight_line_search);
   pnh.param("snap_radius", fc.snap_radius, fc.snap_radius);
   pnh.param("use_place", fc.use_place, fc.use_place);
   pnh.param("place_weight", fc.place_weight, fc.place_weight);

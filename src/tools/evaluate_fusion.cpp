@@ -189,6 +189,10 @@ int main(int argc, char** argv)
   args.option("model", "F", "place model: also fuse the classifier's output on the simulated scans");
   args.option("place-class-map", "SPEC",
               "fusion class -> classifier class for a coarse model (office=room,...; ~place_class_map)", "");
+  args.option("sight-line-search", "D",
+              "m: an object on furniture (outside every room) takes the first room along its line of sight within D "
+              "(0: off, the lookup of the README's earlier rows; the shipped config: 1.5)",
+              "0");
   args.option("area-weight", "W", "evidence from the room's floor area (the masses' room_area section; 0: off)", "0");
   args.flag("require-support",
             "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
@@ -251,6 +255,11 @@ int main(int argc, char** argv)
   }
   fc.use_corridor_rules = !args.has("no-corridor-rules");
   fc.require_support = args.has("require-support");
+  if (!args.getDouble("sight-line-search", &fc.sight_line_search) || !(fc.sight_line_search >= 0.0) ||
+      fc.sight_line_search > 10.0)
+  {
+    return bad("--sight-line-search must be in [0, 10] (m)");
+  }
   if (!args.getDouble("area-weight", &fc.area_weight) || !(fc.area_weight >= 0.0) || fc.area_weight > 1.0)
   {
     return bad("--area-weight must be in [0, 1]");
@@ -502,6 +511,7 @@ int main(int argc, char** argv)
                    {"corridor_rules", fc.use_corridor_rules},
                    {"require_support", fc.require_support},
                    {"area_weight", fc.area_weight},
+                   {"sight_line_search", fc.sight_line_search},
                    {"place_class_map", fc.place_class_map.toString()},
                    {"duration", duration}};
   if (args.has("json"))

@@ -149,32 +149,44 @@ TEST_F(FusionTools, LearnsRoomAreaMassesOnlyFromWorlds)
   EXPECT_NE(r.output.find("plain.yaml"), std::string::npos) << r.output;
 }
 
-// The room-area evidence (our addition) with the shipped masses and the shipped fusion settings, on ten unseen
-// buildings (seeds 1-10; the edge and the weight were chosen on seeds 11-20): README "Measured (fusion)".
-TEST_F(FusionTools, RoomAreaEvidenceLabelsMoreVisitedRoomsRight)
+// The room-area evidence and the line-of-sight room lookup (our additions) with the shipped masses and the shipped
+// fusion settings, on ten unseen buildings (seeds 1-10; edge, weight and search distance were chosen on seeds 11-20):
+// README "Measured (fusion)".
+TEST_F(FusionTools, RoomAreaAndSightLineLabelMoreVisitedRoomsRight)
 {
   const std::string masses = std::string(PACKAGE_DIR) + "/config/ds_masses.yaml";
   const std::string model = std::string(PACKAGE_DIR) + "/models/laser_360.yaml";
   const std::string common = "--seeds 1:10 --duration 600 --masses " + masses + " --model " + model +
                              " --decision pignistic --min-object-mass 0.1 --place-class-map "
                              "kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room";
-  int correct[2] = {0, 0};
-  for (int with_area = 0; with_area < 2; ++with_area)
+  struct Run
   {
-    const std::string json = dir_ + "/area" + std::to_string(with_area) + ".json";
-    const ToolResult r =
-        runTool("evaluate_fusion", common + " --area-weight " + (with_area ? "0.5" : "0") + " --json-out " + json);
+    const char* options;
+    int correct = 0;
+    int vacuous = 0;
+    int unobserved = 0;
+  };
+  Run runs[] = {{"--area-weight 0 --sight-line-search 1.5"},
+                {"--area-weight 0.5 --sight-line-search 0"},
+                {"--area-weight 0.5 --sight-line-search 1.5"}};  // the shipped setting
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    const std::string json = dir_ + "/run" + std::to_string(i) + ".json";
+    const ToolResult r = runTool("evaluate_fusion", common + " " + runs[i].options + " --json-out " + json);
     ASSERT_EQ(r.code, 0) << r.output;
     std::ifstream in(json);
     const nlohmann::json j = nlohmann::json::parse(in);
-    correct[with_area] = j.at("correct").get<int>();
-    // Rooms never observed keep m_uh = 1 either way (the area speaks only for observed rooms).
-    EXPECT_GE(j.at("unvisited_vacuous").get<int>(), j.at("unobserved_rooms").get<int>() - 20);
-    if (with_area)
-    {
-      EXPECT_GE(j.at("accuracy").get<double>(), 0.80) << r.output;
-    }
+    runs[i].correct = j.at("correct").get<int>();
+    runs[i].vacuous = j.at("unvisited_vacuous").get<int>();
+    runs[i].unobserved = j.at("unobserved_rooms").get<int>();
   }
-  // Measured: 72 -> 78 of 95.
-  EXPECT_GE(correct[1], correct[0] + 4);
+  // Measured (of 95): area 77 -> 83, sight line 78 -> 83; the shipped setting 87.4 %.
+  EXPECT_GE(runs[2].correct, runs[0].correct + 4);
+  EXPECT_GE(runs[2].correct, runs[1].correct + 3);
+  EXPECT_GE(runs[2].correct, 81);  // 85 % of 95
+  // Rooms never observed keep m_uh = 1: with the line-of-sight lookup no object lands across a wall (626 / 626);
+  // without it the snap to the nearest room cell puts 17 there.
+  EXPECT_EQ(runs[2].vacuous, runs[2].unobserved);
+  EXPECT_EQ(runs[0].vacuous, runs[0].unobserved);
+  EXPECT_LT(runs[1].vacuous, runs[1].unobserved);
 }

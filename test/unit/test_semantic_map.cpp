@@ -181,6 +181,37 @@ TEST(SemanticMap, ObjectOnAWallIsNotPutBehindIt)
   expectMass(m.room(2)->total[0], 0.0, 0.0, 1.0, 0.0);
 }
 
+TEST(SemanticMap, ObjectOnDeepFurnitureGoesToTheRoomItWasSeenIn)
+{
+  // A bench 0.8 m deep against room 1's wall (x in [4.2, 5), y in [3.5, 4.5)): its cells are no room's, like
+  // furniture in a segmentation of the occupancy map. The oscilloscope at its back is 0.25 m from room 2's cells
+  // behind the thin wall and 0.65 m from room 1's in front of the bench.
+  cv::Mat l = labels();
+  l(cv::Rect(42, 5, 8, 10)).setTo(0);
+  for (const double search : {0.0, 1.5})
+  {
+    auto c = config();
+    c.sight_line_search = search;
+    SemanticMap m(table(), c);
+    std::string error;
+    ASSERT_TRUE(m.setRooms(l, {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+    m.addObject(seen("monitor", 4.85, 4.0, 2.0, 4.0));
+    m.addObject(seen("monitor", 4.85, 4.0, 2.0, 4.0));
+    if (search > 0.0)
+    {
+      // Along the line of sight back to the camera the first room cell is room 1's, in front of the bench.
+      expectMass(m.room(1)->total[0], 0.6, 0.0, 0.4);
+      expectMass(m.room(2)->total[0], 0.0, 0.0, 1.0, 0.0);
+    }
+    else
+    {
+      // Without the search the nearest room cell within snap_radius wins: the neighbour behind the wall.
+      expectMass(m.room(2)->total[0], 0.6, 0.0, 0.4);
+      expectMass(m.room(1)->total[0], 0.0, 0.0, 1.0, 0.0);
+    }
+  }
+}
+
 TEST(SemanticMap, IgnoresLowScoresAndUnknownTypes)
 {
   SemanticMap m = makeMap();
@@ -437,6 +468,10 @@ TEST(SemanticMap, RejectsABadConfig)
   c.place_weight = 1.0;
   EXPECT_FALSE(c.validate(&error));
   EXPECT_NE(error.find("place_weight"), std::string::npos);
+  c = config();
+  c.sight_line_search = -0.1;
+  EXPECT_FALSE(c.validate(&error));
+  EXPECT_NE(error.find("sight_line_search"), std::string::npos);
 }
 
 // Camera coverage: a 180 deg view from the middle of room 1's bottom edge, 10 m range, covers the whole 5 x 2.5 m

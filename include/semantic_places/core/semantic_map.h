@@ -7,7 +7,8 @@
  *  - objects: each object *instance* is fused once (Dempster's rule assumes distinct sources): detections of the
  *    same type within association_radius are one instance, fused into its room with the learned masses of its type
  *    (Eq. 10-13) once it has been seen min_sightings times. The room is the segmentation's room at the object's
- *    position (pulled back wall_margin towards the sensor, so that an object on a wall is not put behind it), so
+ *    position (pulled back wall_margin towards the sensor, so that an object on a wall is not put behind it, and,
+ *    for an object on furniture, the first room cell along its line of sight within sight_line_search), so
  *    objects seen through an open door vote for the room behind the door, not for the robot's room;
  *  - the place classifier: per room the mean class probabilities p of the scans taken in it give, for every fusion
  *    class with the same name, (w p, w (1 - p), 1 - w) with w = place_weight n / (n + place_n0) (n scans); this is
@@ -61,10 +62,16 @@ struct FusionConfig
   double association_radius = 0.6;  ///< m, same-type detections closer than this are one object instance
   int min_sightings = 2;            ///< sightings before an instance is fused (false alarms rarely repeat)
   double wall_margin = 0.3;         ///< m, the object's room is looked up this far back towards the sensor
-  double snap_radius = 0.5;         ///< m, an object outside every room goes to the nearest room cell within this
-  bool use_place = true;            ///< fuse the place classifier's output
-  double place_weight = 0.5;        ///< w of the place evidence (reliability of the classifier)
-  double place_n0 = 20.0;           ///< scans for half the weight
+  /**
+   * m, an object still outside every room after the wall_margin step (on deep furniture: its cells are no room's) is
+   * looked up further back along its line of sight, up to this distance from it, before snap_radius; the camera saw
+   * it, so the cells between them are in its room. 0: off (the snap alone, as before this option).
+   */
+  double sight_line_search = 1.5;
+  double snap_radius = 0.5;   ///< m, an object outside every room goes to the nearest room cell within this
+  bool use_place = true;      ///< fuse the place classifier's output
+  double place_weight = 0.5;  ///< w of the place evidence (reliability of the classifier)
+  double place_n0 = 20.0;     ///< scans for half the weight
   std::vector<std::string> place_ignore = {"doorway"};  ///< scans whose top class is one of these are skipped
   /**
    * Fusion class -> place classifier class, for a classifier coarser than the fusion (e.g. office=room,

@@ -69,8 +69,9 @@ use_filtered_place: true
 # (c, 0, 1 - c) for corridor and (0, c, 1 - c) for the other classes, a room (0, c, 1 - c) for corridor; only for
 # rooms with at least one observation (a room never observed keeps m_uh = 1). Unit: bool. Default: true
 use_corridor_rules: true
-# c above. Unit: none, [0, 1). Default: 0.6
-corridor_mass: 0.6
+# c above. Unit: none, [0, 1). Default: 0.6 in the code; 0.8 here (chosen on evaluate_fusion seeds 11-20 with the
+# settings of this file: 0.6 / 0.8 / 0.9 / 0.95 gave 82 / 83 / 83 / 83 of 93 rooms; README "Measured (fusion)")
+corridor_mass: 0.8
 
 # Room segmentation of `map` (core/room_segmentation.h): doors (door detections on `doors` and a geometric doorway
 # finder), morphological or distance (Bormann et al.). Default: doors

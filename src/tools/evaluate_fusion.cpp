@@ -197,6 +197,7 @@ int main(int argc, char** argv)
   args.flag("require-support",
             "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
+  args.option("corridor-mass", "C", "mass c of the corridor rules (~corridor_mass), in [0, 1)", "0.6");
   args.flag("verbose", "print every visited room's decision and masses");
   args.flag("json", "print one JSON object instead of the tables");
   args.option("json-out", "F", "also write the JSON object to this file");
@@ -254,6 +255,10 @@ int main(int argc, char** argv)
     return bad("--min-object-mass must be in [0, 1]");
   }
   fc.use_corridor_rules = !args.has("no-corridor-rules");
+  if (!args.getDouble("corridor-mass", &fc.corridor_mass) || !(fc.corridor_mass >= 0.0 && fc.corridor_mass < 1.0))
+  {
+    return bad("--corridor-mass must be in [0, 1)");
+  }
   fc.require_support = args.has("require-support");
   if (!args.getDouble("sight-line-search", &fc.sight_line_search) || !(fc.sight_line_search >= 0.0) ||
       fc.sight_line_search > 10.0)
@@ -509,6 +514,7 @@ int main(int argc, char** argv)
                    {"absence_weight", fc.absence_weight},
                    {"place_model", use_model ? args.get("model") : ""},
                    {"corridor_rules", fc.use_corridor_rules},
+                   {"corridor_mass", fc.corridor_mass},
                    {"require_support", fc.require_support},
                    {"area_weight", fc.area_weight},
                    {"sight_line_search", fc.sight_line_search},

@@ -149,15 +149,15 @@ TEST_F(FusionTools, LearnsRoomAreaMassesOnlyFromWorlds)
   EXPECT_NE(r.output.find("plain.yaml"), std::string::npos) << r.output;
 }
 
-// The room-area evidence and the line-of-sight room lookup (our additions) with the shipped masses and the shipped
-// fusion settings, on ten unseen buildings (seeds 1-10; edge, weight and search distance were chosen on seeds 11-20):
-// README "Measured (fusion)".
+// The room-area evidence, the line-of-sight room lookup and the corridor mass (our additions) with the shipped masses
+// and the shipped fusion settings, on ten unseen buildings (seeds 1-10; edge, weight, search distance and corridor mass
+// were chosen on seeds 11-20): README "Measured (fusion)".
 TEST_F(FusionTools, RoomAreaAndSightLineLabelMoreVisitedRoomsRight)
 {
   const std::string masses = std::string(PACKAGE_DIR) + "/config/ds_masses.yaml";
   const std::string model = std::string(PACKAGE_DIR) + "/models/laser_360.yaml";
   const std::string common = "--seeds 1:10 --duration 600 --masses " + masses + " --model " + model +
-                             " --decision pignistic --min-object-mass 0.1 --place-class-map "
+                             " --decision pignistic --min-object-mass 0.1 --corridor-mass 0.8 --place-class-map "
                              "kitchen=room,lab=room,meeting=room,office=room,printer=room,stairs=corridor,toilet=room";
   struct Run
   {
@@ -180,7 +180,7 @@ TEST_F(FusionTools, RoomAreaAndSightLineLabelMoreVisitedRoomsRight)
     runs[i].vacuous = j.at("unvisited_vacuous").get<int>();
     runs[i].unobserved = j.at("unobserved_rooms").get<int>();
   }
-  // Measured (of 95): area 77 -> 83, sight line 78 -> 83; the shipped setting 87.4 %.
+  // Measured (of 95): area 78 -> 84, sight line 79 -> 84; the shipped setting 88.4 %.
   EXPECT_GE(runs[2].correct, runs[0].correct + 4);
   EXPECT_GE(runs[2].correct, runs[1].correct + 3);
   EXPECT_GE(runs[2].correct, 81);  // 85 % of 95

@@ -16,6 +16,7 @@
 // The door and object detectors get no input from the bag: this node publishes a small organized cloud (a wall 2 m
 // ahead) and a small grey image at 5 Hz, so every nodelet has an output to watch. Which cases run is the parameter
 // ~cases ("nodelets" or "input").
+#include <execinfo.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
 #include <nodelet/NodeletLoad.h>
@@ -34,6 +35,7 @@
 #include <sensor_msgs/point_cloud2_iterator.h>
 #include <sys/types.h>
 #include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
@@ -495,10 +497,31 @@ TEST_F(Faults, PlaceFloodIsSurvived)
   EXPECT_GE(after.at("/features") - before.at("/features"), 10);
   EXPECT_TRUE(waitFor([this] { return fusionAnswers(); }, 5.0)) << "fusion does not answer after the flood";
 }
+
+/// This test process once died of SIGABRT in the scan flood with nothing in its log (one CI run; not reproduced
+/// in 5 local runs): print the stack to stdout and stderr (the rostest log keeps stdout) before dying, so that a
+/// recurrence says where. main() calls backtrace() once first, so that the handler does not load libgcc.
+void printStackAndDie(int sig)
+{
+  const char msg[] = "\ntest_faults: fatal signal, stack:\n";
+  void* frames[64];
+  const int n = backtrace(frames, 64);
+  for (const int fd : {STDOUT_FILENO, STDERR_FILENO})
+  {
+    (void)!write(fd, msg, sizeof(msg) - 1);
+    backtrace_symbols_fd(frames, n, fd);
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
 }  // namespace
 
 int main(int argc, char** argv)
 {
+  void* warm_up[1];
+  (void)backtrace(warm_up, 1);
+  std::signal(SIGABRT, printStackAndDie);
+  std::signal(SIGSEGV, printStackAndDie);
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_faults");
   ros::NodeHandle pnh("~");

@@ -2,13 +2,13 @@
 # Global localization over many trajectories (issue 5, "half the distance of laser only").
 # README "Semantic localization" reports 10 filter seeds on ONE simulated run per world: they share the start pose,
 # so the distance to convergence mostly measures where that one run meets its first informative place (corridor seed
-# 3: a door 1.2 m from the start). Here each untuned world gets runs of simulate_run seeds FIRST..LAST (own start
+# 3: its first doorway label after 0.95 m). Here each untuned world gets runs of simulate_run seeds FIRST..LAST (own start
 # pose and route), one filter seed each, and three filters per run: semantic + laser with semantic resetting, laser
 # only without recovery, laser only with uniform recovery (augmented MCL, amcl's). Settings are the README's
 # (tuned on corridor seed 1 and loop seed 2 only). Prints per world the success, the median distance to convergence
 # over all runs (a failed run counts as infinite), the ratio and the runs in which semantic + laser needed at most
 # half of laser's distance.
-# usage: localization_trajectories.sh [FIRST [LAST]]   (default 101 110; ~12 min on one core)
+# usage: localization_trajectories.sh [FIRST [LAST]]   (default 101 110; about 9 min on one core)
 set -euo pipefail
 FIRST=${1:-101}
 LAST=${2:-110}

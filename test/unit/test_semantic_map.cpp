@@ -184,7 +184,7 @@ TEST(SemanticMap, ObjectOnAWallIsNotPutBehindIt)
 TEST(SemanticMap, ObjectOnDeepFurnitureGoesToTheRoomItWasSeenIn)
 {
   // A bench 0.8 m deep against room 1's wall (x in [4.2, 5), y in [3.5, 4.5)): its cells are no room's, like
-  // furniture in a segmentation of the occupancy map. The oscilloscope at its back is 0.25 m from room 2's cells
+  // furniture in a segmentation of the occupancy map. The monitor at its back is 0.25 m from room 2's cells
   // behind the thin wall and 0.65 m from room 1's in front of the bench.
   cv::Mat l = labels();
   l(cv::Rect(42, 5, 8, 10)).setTo(0);

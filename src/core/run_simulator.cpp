@@ -1454,27 +1454,39 @@ void ExtrudedWorld::marchColumn(double x, double y, double dx, double dy, double
 bool ExtrudedWorld::lineOfSight(double x0, double y0, double z0, double x1, double y1, double z1, double skip_end) const
 {
   const double d = std::hypot(x1 - x0, y1 - y0);
-  const double t_end = d - skip_end;
-  if (t_end <= 0.0)
+  if (!(d > 1e-9))
   {
     return true;
   }
+  const double t_end = d - skip_end;
   const double dx = (x1 - x0) / d;
   const double dy = (y1 - y0) / d;
   const double g = (z1 - z0) / d;
   std::vector<Event> events;
-  marchColumn(x0, y0, dx, dy, t_end, &events);
+  marchColumn(x0, y0, dx, dy, d, &events);
   const double door_h = config_.door_height;
+  const float wall_top = static_cast<float>(config_.wall_height) - 1e-3f;
   for (const Event& ev : events)
   {
-    if (ev.t0 > t_end)
+    if (ev.t0 >= d)
     {
       break;
     }
     if (ev.spans == nullptr)
     {
+      // A door leaf is never an object's support: it blocks in the skipped end too.
       const double z = z0 + g * ev.t0;
       if (z >= 0.0 && z <= door_h)
+      {
+        return false;
+      }
+      continue;
+    }
+    if (ev.t0 > t_end)
+    {
+      // The skipped end is the object's own support (furniture, its footprint); a full-height column there is the
+      // wall between the object and the camera (a wall object seen from the room behind it), which blocks.
+      if (ev.spans->n == 1 && ev.spans->lo[0] <= 0.0f && ev.spans->hi[0] >= wall_top)
       {
         return false;
       }

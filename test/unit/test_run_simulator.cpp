@@ -609,6 +609,38 @@ TEST(RunSimulator, CameraDoesNotSeeThroughAClosedDoor)
   EXPECT_NEAR(d[0].range, 1.9, 1e-9);
 }
 
+TEST(RunSimulator, CameraDoesNotSeeAWallObjectFromTheRoomBehindTheWall)
+{
+  // A fire extinguisher on the office side of the 0.15 m wall, 0.1 m in front of its face (x 5.10). From the
+  // corridor the wall lies in the last occlusion_tolerance (0.3 m) of the line of sight, which is skipped for the
+  // object's own support: a full-height wall there still blocks.
+  World w = twoRoomWorld(DoorState::OPEN);
+  WorldObject ext;
+  ext.id = static_cast<int>(w.objects.size());
+  ext.type = "fire_extinguisher";
+  ext.x = 5.2;
+  ext.y = 1.0;
+  ext.z = 0.8;
+  ext.yaw = 0.0;
+  ext.room_id = 1;
+  w.objects.push_back(ext);
+  RunSimulator sim = makeSim(w, sensorConfig());
+  ASSERT_GE(sim.config().camera_config.occlusion_tolerance, 0.25);  // the wall is within the skipped end
+  std::vector<SimulatedDetection> d;
+  sim.detectAt(Pose2D{3.0, 1.0, 0.0}, nullptr, &d);  // corridor, facing the wall
+  for (const auto& det : d)
+  {
+    EXPECT_NE(det.type, "fire_extinguisher") << "seen through the wall";
+  }
+  sim.detectAt(Pose2D{7.5, 1.0, PI}, nullptr, &d);  // in the office, facing it
+  bool seen = false;
+  for (const auto& det : d)
+  {
+    seen = seen || det.type == "fire_extinguisher";
+  }
+  EXPECT_TRUE(seen);
+}
+
 TEST(RunSimulator, CameraMissesFalseAlarmsAndNoise)
 {
   RunConfig config = sensorConfig();

@@ -349,8 +349,9 @@ public:
   }
 
   /**
-   * True when the straight segment from (x0, y0, z0) to (x1, y1, z1) is unobstructed, ignoring its last
-   * skip_end metres (horizontal) — the object's own support or footprint.
+   * True when the straight segment from (x0, y0, z0) to (x1, y1, z1) is unobstructed. Its last skip_end metres
+   * (horizontal) are the object's own support or footprint and are ignored, except for full-height wall columns and
+   * door leaves there: a wall object is not seen from the room behind its wall.
    */
   bool lineOfSight(double x0, double y0, double z0, double x1, double y1, double z1, double skip_end) const;
 

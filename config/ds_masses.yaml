@@ -6,15 +6,18 @@
 # evidence.
 format: semantic_places/ds_masses
 format_version: 1
-source: "generated worlds, seeds 1000..1029, style built-in"
+source: "generated worlds, seeds 1000..1029, style built-in, furniture objects bench,counter,desk"
 discount_n0: 0
 classes: [corridor, office, kitchen, toilet, lab, meeting, printer, stairs]
 # Training places (rooms) per class.
 places: {corridor: 30, office: 1413, kitchen: 90, toilet: 66, lab: 594, meeting: 90, printer: 6, stairs: 45}
 # a_i^k per object, in the order of classes.
 incidence:
+  bench: [0, 0, 0, 0, 0.922559, 0, 0, 0]
   cabinet: [1, 0, 0, 0, 0, 0, 0, 0]
   coffee_machine: [0, 0, 0.766667, 0, 0, 0, 0, 0]
+  counter: [0, 0, 0.9, 0, 0, 0, 0, 0]
+  desk: [0, 0.958245, 0, 0, 0, 0, 0, 0]
   fire_extinguisher: [0.966667, 0, 0, 0, 0.306397, 0, 0, 0]
   fridge: [0, 0, 0.855556, 0, 0, 0, 0, 0]
   laptop: [0, 0.482661, 0, 0, 0, 0.8, 0, 0]
@@ -33,8 +36,11 @@ incidence:
   whiteboard: [0, 0, 0, 0, 0, 0.677778, 0, 0]
 # Places (over all classes) that contained each object.
 support:
+  bench: 548
   cabinet: 30
   coffee_machine: 69
+  counter: 81
+  desk: 1354
   fire_extinguisher: 211
   fridge: 77
   laptop: 754
@@ -53,6 +59,15 @@ support:
   whiteboard: 61
 # [m_h, m_nh, m_uh] per object and class.
 masses:
+  bench:
+    corridor: [0, 0.11532, 0.88468]
+    office: [0, 0.11532, 0.88468]
+    kitchen: [0, 0.11532, 0.88468]
+    toilet: [0, 0.11532, 0.88468]
+    lab: [0.807239, 0, 0.192761]
+    meeting: [0, 0.11532, 0.88468]
+    printer: [0, 0.11532, 0.88468]
+    stairs: [0, 0.11532, 0.88468]
   cabinet:
     corridor: [0.875, 0, 0.125]
     office: [0, 0.125, 0.875]
@@ -71,6 +86,24 @@ masses:
     meeting: [0, 0.0958333, 0.904167]
     printer: [0, 0.0958333, 0.904167]
     stairs: [0, 0.0958333, 0.904167]
+  counter:
+    corridor: [0, 0.1125, 0.8875]
+    office: [0, 0.1125, 0.8875]
+    kitchen: [0.7875, 0, 0.2125]
+    toilet: [0, 0.1125, 0.8875]
+    lab: [0, 0.1125, 0.8875]
+    meeting: [0, 0.1125, 0.8875]
+    printer: [0, 0.1125, 0.8875]
+    stairs: [0, 0.1125, 0.8875]
+  desk:
+    corridor: [0, 0.119781, 0.880219]
+    office: [0.838464, 0, 0.161536]
+    kitchen: [0, 0.119781, 0.880219]
+    toilet: [0, 0.119781, 0.880219]
+    lab: [0, 0.119781, 0.880219]
+    meeting: [0, 0.119781, 0.880219]
+    printer: [0, 0.119781, 0.880219]
+    stairs: [0, 0.119781, 0.880219]
   fire_extinguisher:
     corridor: [0.807534, 0, 0.192466]
     office: [0, 0.159133, 0.840867]

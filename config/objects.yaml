@@ -33,3 +33,11 @@ classes:
   book: book
   potted plant: plant
   pottedplant: plant
+  # Work surfaces (ours; config/ds_masses.yaml has their masses, learn_masses --furniture-objects). COCO has no
+  # class for them (its "bench" is a park bench and stays unmapped): these are the names a user-trained model would
+  # give them.
+  desk: desk
+  workbench: bench
+  lab_bench: bench
+  counter: counter
+  countertop: counter

@@ -17,8 +17,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -2395,6 +2397,51 @@ World generateWorld(const WorldConfig& config, uint64_t seed)
     throw std::invalid_argument(error);
   }
   return world;
+}
+
+const char* const FURNITURE_OBJECT_KINDS[4] = {"bench", "counter", "desk", "table"};
+
+bool addFurnitureObjects(const std::vector<std::string>& kinds, World* world, std::size_t* added, std::string* error)
+{
+  std::set<std::string> wanted;
+  for (const auto& k : kinds)
+  {
+    const bool known = std::any_of(std::begin(FURNITURE_OBJECT_KINDS), std::end(FURNITURE_OBJECT_KINDS),
+                                   [&k](const char* name) { return k == name; });
+    if (!known)
+    {
+      *error = "furniture objects: unknown kind '" + k + "' (bench, counter, desk, table)";
+      return false;
+    }
+    if (!wanted.insert(k).second)
+    {
+      *error = "furniture objects: kind '" + k + "' given twice";
+      return false;
+    }
+  }
+  std::size_t n = 0;
+  for (const WorldFurniture& f : world->furniture)
+  {
+    if (wanted.count(f.kind) == 0)
+    {
+      continue;
+    }
+    WorldObject o;
+    o.id = static_cast<int>(world->objects.size());
+    o.type = f.kind;
+    o.x = 0.5 * (f.rect.x_min + f.rect.x_max);
+    o.y = 0.5 * (f.rect.y_min + f.rect.y_max);
+    o.z = f.height;
+    o.yaw = f.yaw;
+    o.room_id = f.room_id;
+    world->objects.push_back(o);
+    ++n;
+  }
+  if (added != nullptr)
+  {
+    *added = n;
+  }
+  return true;
 }
 
 }  // namespace semantic_places

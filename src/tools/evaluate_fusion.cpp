@@ -198,6 +198,9 @@ int main(int argc, char** argv)
             "leave a room unknown when its best class has m_nh >= m_h (default: the paper's argmax)");
   args.flag("no-corridor-rules", "do not fuse the segmentation's corridor flag");
   args.option("corridor-mass", "C", "mass c of the corridor rules (~corridor_mass), in [0, 1)", "0.6");
+  args.option("furniture-objects", "a,b",
+              "the camera also reports these furniture kinds as objects (ours: bench, counter, desk, table; the masses "
+              "need them: learn_masses --furniture-objects)");
   args.flag("verbose", "print every visited room's decision and masses");
   args.flag("json", "print one JSON object instead of the tables");
   args.option("json-out", "F", "also write the JSON object to this file");
@@ -277,6 +280,22 @@ int main(int argc, char** argv)
   {
     return bad("--place-class-map: " + error);
   }
+  const std::vector<std::string> furniture_objects = tools::splitList(args.get("furniture-objects"));
+  {
+    sp::World probe;  // checks the kinds once
+    if (!sp::addFurnitureObjects(furniture_objects, &probe, nullptr, &error))
+    {
+      return bad("--" + error);
+    }
+  }
+  for (const auto& kind : furniture_objects)
+  {
+    if (masses.objects.count(kind) == 0)
+    {
+      return bad("--furniture-objects: " + args.get("masses") + " has no masses for '" + kind +
+                 "' (learn_masses --furniture-objects)");
+    }
+  }
   const std::string seg_name = args.get("segmentation");
   sp::SegmentationMethod method = sp::SegmentationMethod::kDoors;
   if (seg_name != "truth" && !sp::parseSegmentationMethod(seg_name, &method))
@@ -329,6 +348,7 @@ int main(int argc, char** argv)
     {
       return bad(names[wi] + ": " + error);
     }
+    static_cast<void>(sp::addFurnitureObjects(furniture_objects, &world, nullptr, &error));  // kinds checked above
     // Segmentation.
     sp::OccupancyGridInput grid;
     grid.free = world.occupancy == sp::OCCUPANCY_FREE;
@@ -409,8 +429,13 @@ int main(int argc, char** argv)
     {
       for (const auto& lm : map.landmarks())
       {
-        std::cout << "  instance " << lm.type << " at (" << std::setprecision(2) << lm.x << ", " << lm.y << "), "
-                  << lm.sightings << " sightings, segment " << lm.room << "\n";
+        std::cout << "  instance " << lm.type << " at (" << std::setprecision(3) << lm.x << ", " << lm.y << "), "
+                  << lm.sightings << " sightings, segment " << lm.room;
+        if (lm.has_sensor)
+        {
+          std::cout << ", first seen from (" << lm.sensor_x << ", " << lm.sensor_y << ")";
+        }
+        std::cout << "\n";
       }
     }
     int w_visited = 0, w_correct = 0;
@@ -449,6 +474,11 @@ int main(int argc, char** argv)
           }
         }
         unvisited_vacuous += vacuous ? 1 : 0;
+        if (!vacuous && args.has("verbose"))
+        {
+          std::cout << "  room " << room.id << " (segment " << best_seg << ") " << room.type
+                    << ": neither visited nor seen, but has evidence (see the instances of its segment)\n";
+        }
         continue;
       }
       ++w_visited;

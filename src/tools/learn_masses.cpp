@@ -124,6 +124,8 @@ int main(int argc, char** argv)
   args.option("counts-out", "F", "also write the incidence counts here");
   args.option("area-edges", "e1,e2,...",
               "also learn room-area masses (our addition) over the bins [0, e1), [e1, e2), ... m^2 (worlds or seeds)");
+  args.option("furniture-objects", "a,b",
+              "also count these furniture kinds as objects (ours: bench, counter, desk, table; worlds or seeds)");
   args.option("out", "F", "output ds_masses.yaml", "", false, true);
   int code = 0;
   if (!args.parse(argc, argv, &code))
@@ -164,6 +166,19 @@ int main(int argc, char** argv)
       return bad("--area-edges: expected numbers separated by commas (m^2), got '" + e + "'");
     }
   }
+  const std::vector<std::string> furniture_objects = splitComma(args.get("furniture-objects"));
+  if (!furniture_objects.empty() && args.has("counts"))
+  {
+    return bad("--furniture-objects needs worlds: use --worlds or --seeds");
+  }
+  {
+    sp::World probe;  // checks the kinds once
+    std::string kind_error;
+    if (!sp::addFurnitureObjects(furniture_objects, &probe, nullptr, &kind_error))
+    {
+      return bad("--" + kind_error);
+    }
+  }
   if (!area_edges.empty() && args.has("counts"))
   {
     return bad("--area-edges needs room areas: use --worlds or --seeds");
@@ -184,7 +199,8 @@ int main(int argc, char** argv)
     for (std::size_t i = 0; i < dirs.size(); ++i)
     {
       sp::World world;
-      if (!sp::readWorld(dirs[i], &world, &error))
+      if (!sp::readWorld(dirs[i], &world, &error) ||
+          !sp::addFurnitureObjects(furniture_objects, &world, nullptr, &error))
       {
         return bad(error);
       }
@@ -230,6 +246,7 @@ int main(int argc, char** argv)
       {
         return bad("seed " + std::to_string(seed) + ": " + error);
       }
+      static_cast<void>(sp::addFurnitureObjects(furniture_objects, &world, nullptr, &error));  // kinds checked above
       countWorld(world, &counts, &areas);
       if ((seed - a + 1) % 10 == 0 || seed == b)
       {
@@ -261,6 +278,10 @@ int main(int argc, char** argv)
   if (!sp::learnMasses(counts, classes, n0, &table, &error))
   {
     return bad((args.has("counts") ? args.get("counts") + ": " : std::string()) + error);
+  }
+  if (!furniture_objects.empty())
+  {
+    source += ", furniture objects " + args.get("furniture-objects");
   }
   table.source = source;
   if (!area_edges.empty() && !sp::learnAreaMasses(areas, area_edges, table, n0, &table.area, &error))

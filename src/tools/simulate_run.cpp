@@ -376,6 +376,8 @@ int main(int argc, char** argv)
   args.option("seed", "N", "random seed (default 1)");
   args.flag("camera", "simulate object detections (/camera/objects)");
   args.flag("kinect", "simulate organized depth clouds (/camera/depth/points)");
+  args.option("furniture-objects", "a,b",
+              "with --camera, also report these furniture kinds as objects (bench, counter, desk, table; ours)");
   args.flag("closed-leaf-centred",
             "render closed door leaves on the wall's centre line, set back from both wall faces (default: their "
             "occupied cells, flush with one face)");
@@ -518,6 +520,14 @@ int main(int argc, char** argv)
   if (!sp::readWorld(args.get("world"), &world, &error))
   {
     return bad(error);
+  }
+  if (args.has("furniture-objects") && !args.has("camera"))
+  {
+    return bad("--furniture-objects needs --camera");
+  }
+  if (!sp::addFurnitureObjects(tools::splitList(args.get("furniture-objects")), &world, nullptr, &error))
+  {
+    return bad("--" + error);
   }
   sp::RunSimulator sim;
   if (!sim.setup(world, config, &error))

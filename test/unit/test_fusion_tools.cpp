@@ -149,6 +149,48 @@ TEST_F(FusionTools, LearnsRoomAreaMassesOnlyFromWorlds)
   EXPECT_NE(r.output.find("plain.yaml"), std::string::npos) << r.output;
 }
 
+// Furniture as objects (ours): learn_masses counts the listed work surfaces per room like objects; both tools refuse
+// an unknown kind, and evaluate_fusion refuses a kind the masses do not have, naming it.
+TEST_F(FusionTools, FurnitureObjectsNeedKnownKindsAndTheirMasses)
+{
+  const std::string masses = dir_ + "/ds_masses.yaml";
+  ToolResult r = runTool("learn_masses", "--seeds 1000:1001 --furniture-objects bench,desk --out " + masses);
+  ASSERT_EQ(r.code, 0) << r.output;
+  semantic_places::MassTable t;
+  std::string error;
+  ASSERT_TRUE(semantic_places::loadMassTable(masses, &t, &error)) << error;
+  ASSERT_NE(t.find("bench"), nullptr);
+  ASSERT_NE(t.find("desk"), nullptr);
+  EXPECT_EQ(t.find("counter"), nullptr);
+  EXPECT_NE(t.source.find("furniture objects bench,desk"), std::string::npos) << t.source;
+  // In the built-in style benches stand in labs only and desks in offices only: m_h for that class alone.
+  const auto lab = static_cast<std::size_t>(t.classIndex("lab"));
+  const auto office = static_cast<std::size_t>(t.classIndex("office"));
+  EXPECT_GT(t.find("bench")->per_class[lab].h, 0.5);
+  EXPECT_GT(t.find("bench")->per_class[office].nh, 0.0);
+  EXPECT_GT(t.find("desk")->per_class[office].h, 0.5);
+  EXPECT_GT(t.find("desk")->per_class[lab].nh, 0.0);
+
+  const std::string other = dir_ + "/other.yaml";
+  r = runTool("learn_masses", "--seeds 1000:1000 --furniture-objects bench,sofa --out " + other);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("'sofa'"), std::string::npos) << r.output;
+  const std::string counts = dir_ + "/counts.yaml";
+  std::ofstream(counts) << "places: {a: 2, b: 2}\nseen_in: {x: {a: 1}}\n";
+  r = runTool("learn_masses", "--counts " + counts + " --furniture-objects desk --out " + other);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--worlds or --seeds"), std::string::npos) << r.output;
+  EXPECT_FALSE(fileExists(other));
+
+  r = runTool("evaluate_fusion", "--seeds 1:1 --duration 10 --masses " + masses + " --furniture-objects desk,counter");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("'counter'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ds_masses.yaml"), std::string::npos) << r.output;
+  r = runTool("evaluate_fusion", "--seeds 1:1 --duration 10 --masses " + masses + " --furniture-objects chair");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("'chair'"), std::string::npos) << r.output;
+}
+
 // The room-area evidence, the line-of-sight room lookup and the corridor mass (our additions) with the shipped masses
 // and the shipped fusion settings, on ten unseen buildings (seeds 1-10; edge, weight, search distance and corridor mass
 // were chosen on seeds 11-20): README "Measured (fusion)".
@@ -168,8 +210,9 @@ TEST_F(FusionTools, RoomAreaAndSightLineLabelMoreVisitedRoomsRight)
   };
   Run runs[] = {{"--area-weight 0 --sight-line-search 1.5"},
                 {"--area-weight 0.5 --sight-line-search 0"},
-                {"--area-weight 0.5 --sight-line-search 1.5"}};  // the shipped setting
-  for (std::size_t i = 0; i < 3; ++i)
+                {"--area-weight 0.5 --sight-line-search 1.5"},  // the shipped setting
+                {"--area-weight 0.5 --sight-line-search 1.5 --furniture-objects bench,counter,desk"}};
+  for (std::size_t i = 0; i < 4; ++i)
   {
     const std::string json = dir_ + "/run" + std::to_string(i) + ".json";
     const ToolResult r = runTool("evaluate_fusion", common + " " + runs[i].options + " --json-out " + json);
@@ -180,11 +223,14 @@ TEST_F(FusionTools, RoomAreaAndSightLineLabelMoreVisitedRoomsRight)
     runs[i].vacuous = j.at("unvisited_vacuous").get<int>();
     runs[i].unobserved = j.at("unobserved_rooms").get<int>();
   }
-  // Measured (of 95): area 78 -> 84, sight line 79 -> 84; the shipped setting 88.4 %.
+  // Measured (of 95): area 78 -> 84, sight line 80 -> 84; the shipped setting 88.4 %; with the camera also reporting
+  // desks, benches and counters (furniture objects) 88 (92.6 %).
   EXPECT_GE(runs[2].correct, runs[0].correct + 4);
   EXPECT_GE(runs[2].correct, runs[1].correct + 3);
   EXPECT_GE(runs[2].correct, 81);  // 85 % of 95
-  // Rooms never observed keep m_uh = 1: with the line-of-sight lookup no object lands across a wall (626 / 626);
+  EXPECT_GE(runs[3].correct, runs[2].correct + 3);
+  EXPECT_EQ(runs[3].vacuous, runs[3].unobserved);
+  // Rooms never observed keep m_uh = 1: with the line-of-sight lookup no object lands across a wall (627 / 627);
   // without it the snap to the nearest room cell puts 17 there.
   EXPECT_EQ(runs[2].vacuous, runs[2].unobserved);
   EXPECT_EQ(runs[0].vacuous, runs[0].unobserved);

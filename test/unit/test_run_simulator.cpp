@@ -641,6 +641,22 @@ TEST(RunSimulator, CameraDoesNotSeeAWallObjectFromTheRoomBehindTheWall)
   EXPECT_TRUE(seen);
 }
 
+TEST(RunSimulator, CameraReportsFurnitureListedAsObjects)
+{
+  // The desk [9.0, 9.9] x [0.5, 1.5], 0.75 m: with addFurnitureObjects() it is an object at the centre of its top.
+  World w = twoRoomWorld(DoorState::OPEN);
+  std::string error;
+  ASSERT_TRUE(addFurnitureObjects({"desk"}, &w, nullptr, &error)) << error;
+  RunSimulator sim = makeSim(w, sensorConfig());
+  std::vector<SimulatedDetection> d;
+  sim.detectAt(Pose2D{6.9, 1.0, 0.0}, nullptr, &d);  // camera at (7.0, 1.0, 1.0), 2.45 m before the top's centre
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].type, "desk");
+  EXPECT_EQ(d[0].object_id, 2);
+  EXPECT_NEAR(d[0].range, 2.45, 1e-9);
+  EXPECT_NEAR(d[0].bearing, 0.0, 1e-9);
+}
+
 TEST(RunSimulator, CameraMissesFalseAlarmsAndNoise)
 {
   RunConfig config = sensorConfig();

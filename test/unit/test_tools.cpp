@@ -151,6 +151,16 @@ TEST(Tools, SimulateRunWritesBagAndSideCarOrNothing)
   EXPECT_EQ(b.code, 2);
   EXPECT_NE(b.output.find("/nonexistent/world"), std::string::npos) << b.output;
   EXPECT_FALSE(fileExists(bad));
+  // Furniture objects: an unknown kind, or the option without a camera, is refused before anything is written.
+  const ToolResult f = runTool("simulate_run", "--world " + dir + "/world --out " + bad +
+                                                   " --duration 5 --camera --furniture-objects desk,sofa");
+  EXPECT_EQ(f.code, 2);
+  EXPECT_NE(f.output.find("'sofa'"), std::string::npos) << f.output;
+  const ToolResult g =
+      runTool("simulate_run", "--world " + dir + "/world --out " + bad + " --duration 5 --furniture-objects desk");
+  EXPECT_EQ(g.code, 2);
+  EXPECT_NE(g.output.find("--camera"), std::string::npos) << g.output;
+  EXPECT_FALSE(fileExists(bad));
 }
 
 }  // namespace

@@ -385,6 +385,55 @@ TEST(WorldGenerator, ObjectsAndFurnitureLieInsideTheirRooms)
   }
 }
 
+TEST(WorldGenerator, FurnitureObjectsAreTheWorkSurfacesOfTheListedKinds)
+{
+  sp::World w = defaultWorld();
+  const std::size_t objects_before = w.objects.size();
+  std::size_t benches = 0, desks = 0;
+  for (const auto& f : w.furniture)
+  {
+    benches += f.kind == "bench" ? 1 : 0;
+    desks += f.kind == "desk" ? 1 : 0;
+  }
+  ASSERT_GT(benches, 0u);
+  ASSERT_GT(desks, 0u);
+  std::size_t added = 0;
+  std::string error;
+  ASSERT_TRUE(sp::addFurnitureObjects({"desk", "bench"}, &w, &added, &error)) << error;
+  EXPECT_EQ(added, benches + desks);
+  ASSERT_EQ(w.objects.size(), objects_before + added);
+  std::size_t k = objects_before;
+  for (const auto& f : w.furniture)
+  {
+    if (f.kind != "bench" && f.kind != "desk")
+    {
+      continue;
+    }
+    const auto& o = w.objects[k];
+    EXPECT_EQ(o.id, static_cast<int>(k));  // ids continue World::objects
+    EXPECT_EQ(o.type, f.kind);
+    EXPECT_DOUBLE_EQ(o.x, 0.5 * (f.rect.x_min + f.rect.x_max));
+    EXPECT_DOUBLE_EQ(o.y, 0.5 * (f.rect.y_min + f.rect.y_max));
+    EXPECT_DOUBLE_EQ(o.z, f.height);  // the top surface
+    EXPECT_EQ(o.room_id, f.room_id);
+    EXPECT_EQ(w.rooms[o.room_id].type, f.kind == "bench" ? "lab" : "office") << o.id;  // the built-in style's rooms
+    ++k;
+  }
+  // Nothing listed: nothing added. An unknown kind, one that is an object type already (cabinet), or a kind given
+  // twice is an error naming it, and the world is left as it was.
+  ASSERT_TRUE(sp::addFurnitureObjects({}, &w, &added, &error));
+  EXPECT_EQ(added, 0u);
+  const std::size_t n = w.objects.size();
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"sofa"}, std::vector<std::string>{"cabinet"},
+                                              std::vector<std::string>{"desk", "desk"}})
+  {
+    error.clear();
+    EXPECT_FALSE(sp::addFurnitureObjects(bad, &w, &added, &error));
+    EXPECT_NE(error.find("'" + bad.front() + "'"), std::string::npos) << error;
+    EXPECT_EQ(w.objects.size(), n);
+  }
+}
+
 TEST(WorldGenerator, EveryStyleGenerates)
 {
   const std::string path = stylesPath();

@@ -323,6 +323,21 @@ bool generateWorld(const WorldConfig& config, uint64_t seed, World* world, std::
 /// As above; throws std::invalid_argument with the reason on failure.
 World generateWorld(const WorldConfig& config, uint64_t seed);
 
+/// Furniture kinds addFurnitureObjects() accepts: the work surfaces (a desk, a lab bench, a kitchen counter, a
+/// centre table), whose names are no object type of the styles.
+extern const char* const FURNITURE_OBJECT_KINDS[4];
+
+/**
+ * Furniture as camera objects (ours, not in Siemiatkowska et al., whose future work names "a wider range of
+ * objects"): appends one WorldObject per furniture piece of the listed kinds, of type = the kind, at the centre of
+ * its top (z = its height), in its room, with ids continuing World::objects. The camera simulation and
+ * learn_masses then treat a desk or a bench like any other object; this stands for a detector that reports
+ * them (a DNN of the ObjectDetector whose classes config/objects.yaml maps to desk, bench, ...).
+ * @return false with a reason in *error for a kind outside FURNITURE_OBJECT_KINDS or a kind given twice;
+ *         *world is then unchanged. *added (optional) gets the number of objects appended.
+ */
+bool addFurnitureObjects(const std::vector<std::string>& kinds, World* world, std::size_t* added, std::string* error);
+
 /**
  * The world's occupancy and labels as a LabelledMap (occupancy values mapped to CellState), e.g. to ray-cast in it
  * without writing files. False with a reason in *error for an empty or inconsistent world.

@@ -171,24 +171,23 @@ TEST_F(FusionTools, FurnitureObjectsNeedKnownKindsAndTheirMasses)
   EXPECT_GT(t.find("desk")->per_class[office].h, 0.5);
   EXPECT_GT(t.find("desk")->per_class[lab].nh, 0.0);
 
+  // Exit 2 with a message containing `needle`.
+  auto refused = [](const std::string& tool, const std::string& arguments, const std::string& needle)
+  {
+    const ToolResult res = runTool(tool, arguments);
+    EXPECT_EQ(res.code, 2) << tool << " " << arguments;
+    EXPECT_NE(res.output.find(needle), std::string::npos) << res.output;
+  };
   const std::string other = dir_ + "/other.yaml";
-  r = runTool("learn_masses", "--seeds 1000:1000 --furniture-objects bench,sofa --out " + other);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("'sofa'"), std::string::npos) << r.output;
+  refused("learn_masses", "--seeds 1000:1000 --furniture-objects bench,sofa --out " + other, "'sofa'");
   const std::string counts = dir_ + "/counts.yaml";
   std::ofstream(counts) << "places: {a: 2, b: 2}\nseen_in: {x: {a: 1}}\n";
-  r = runTool("learn_masses", "--counts " + counts + " --furniture-objects desk --out " + other);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("--worlds or --seeds"), std::string::npos) << r.output;
+  refused("learn_masses", "--counts " + counts + " --furniture-objects desk --out " + other, "--worlds or --seeds");
   EXPECT_FALSE(fileExists(other));
-
-  r = runTool("evaluate_fusion", "--seeds 1:1 --duration 10 --masses " + masses + " --furniture-objects desk,counter");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("'counter'"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("ds_masses.yaml"), std::string::npos) << r.output;
-  r = runTool("evaluate_fusion", "--seeds 1:1 --duration 10 --masses " + masses + " --furniture-objects chair");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("'chair'"), std::string::npos) << r.output;
+  const std::string eval = "--seeds 1:1 --duration 10 --masses " + masses + " --furniture-objects ";
+  refused("evaluate_fusion", eval + "desk,counter", "'counter'");
+  refused("evaluate_fusion", eval + "desk,counter", "ds_masses.yaml");
+  refused("evaluate_fusion", eval + "chair", "'chair'");
 }
 
 // The room-area evidence, the line-of-sight room lookup and the corridor mass (our additions) with the shipped masses

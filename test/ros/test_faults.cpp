@@ -291,8 +291,18 @@ protected:
 
   bool fusionAnswers()
   {
+    // Only call a service the master lists and that accepts a connection. This test process died twice in CI, the
+    // nodelets alive and no stack printed: SIGABRT in the scan flood test and SIGSEGV after the fusion's reload, both
+    // tests that poll this service while its server is busy or coming back. A hypothesis, not a diagnosis: a
+    // non-persistent roscpp call into a server that is going away or coming up is where ros_comm has had client-side
+    // faults (ros_comm#149: an invalid write in ServiceServerLink::onResponse; #1976: calls failing on an early close).
+    const std::string name = "/semantic_fusion/get_place";
+    if (!ros::service::exists(name, false))
+    {
+      return false;
+    }
     semantic_places::GetPlace srv;
-    return ros::service::call("/semantic_fusion/get_place", srv) && srv.response.success;
+    return ros::service::call(name, srv) && srv.response.success;
   }
 
   /// Counts of the watched outputs.

@@ -199,11 +199,11 @@ int main(int argc, char** argv)
     for (std::size_t i = 0; i < dirs.size(); ++i)
     {
       sp::World world;
-      if (!sp::readWorld(dirs[i], &world, &error) ||
-          !sp::addFurnitureObjects(furniture_objects, &world, nullptr, &error))
+      if (!sp::readWorld(dirs[i], &world, &error))
       {
         return bad(error);
       }
+      static_cast<void>(sp::addFurnitureObjects(furniture_objects, &world, nullptr, &error));  // kinds checked above
       countWorld(world, &counts, &areas);
       std::cout << "[" << i + 1 << "/" << dirs.size() << "] " << dirs[i] << ": " << world.rooms.size() << " places, "
                 << world.objects.size() << " objects\n";

@@ -207,6 +207,21 @@ protected:
     EXPECT_GT(rssKib(manager_pid_), 0) << "the manager process is gone";
   }
 
+  /// The AsyncSpinner outlives every test, so its threads may be inside one of our callbacks while the fixture is
+  /// destroyed. Subscriber::shutdown() and WallTimer::stop() wait for a callback in flight, so they go first, before
+  /// the publishers and the state those callbacks use. Without this, tfCb could publish on the unadvertised /tf
+  /// (the SIGABRT of a boost::shared_ptr assertion in TopicManager::publish, seen in CI at the start of the test after
+  /// TfDropOutRecovers) and scanCb could write into a destroyed map.
+  ~Faults() override
+  {
+    camera_timer_.stop();
+    for (ros::Subscriber* sub : {&place_sub_, &standalone_sub_, &features_sub_, &pose_sub_, &doors_sub_, &objects_sub_,
+                                 &scan_sub_, &tf_bag_sub_, &tf_sub_})
+    {
+      sub->shutdown();
+    }
+  }
+
   void placeCb(const semantic_places::PlaceClassification::ConstPtr& msg)
   {
     place_.tick();
@@ -291,11 +306,8 @@ protected:
 
   bool fusionAnswers()
   {
-    // Only call a service the master lists and that accepts a connection. This test process died twice in CI, the
-    // nodelets alive and no stack printed: SIGABRT in the scan flood test and SIGSEGV after the fusion's reload, both
-    // tests that poll this service while its server is busy or coming back. A hypothesis, not a diagnosis: a
-    // non-persistent roscpp call into a server that is going away or coming up is where ros_comm has had client-side
-    // faults (ros_comm#149: an invalid write in ServiceServerLink::onResponse; #1976: calls failing on an early close).
+    // Only call a service the master lists (a cheap check; an earlier guess blamed these calls for the CI crashes of
+    // this process, which ~Faults() now explains: both died at the end of a test).
     const std::string name = "/semantic_fusion/get_place";
     if (!ros::service::exists(name, false))
     {
@@ -312,11 +324,7 @@ protected:
             {"map->odom", map_odom_.count}, {"/doors", doors_.count},       {"/objects", objects_.count}};
   }
 
-  ros::NodeHandle nh_;
-  ros::Subscriber place_sub_, standalone_sub_, features_sub_, pose_sub_, doors_sub_, objects_sub_, scan_sub_,
-      tf_bag_sub_, tf_sub_;
-  ros::Publisher tf_pub_, cloud_pub_, image_pub_, info_pub_, scan_pub_, place_pub_;
-  ros::WallTimer camera_timer_;
+  // The state the callbacks touch is declared first, so that it is destroyed last.
   Watch place_, standalone_, features_, pose_, doors_, objects_, map_odom_;
   std::atomic<bool> tf_paused_{false};
   std::atomic<bool> flooding_{false};
@@ -326,6 +334,11 @@ protected:
   sensor_msgs::LaserScan::ConstPtr last_scan_;
   semantic_places::PlaceClassification::ConstPtr last_place_;
   int manager_pid_ = -1;
+  ros::NodeHandle nh_;
+  ros::Publisher tf_pub_, cloud_pub_, image_pub_, info_pub_, scan_pub_, place_pub_;
+  ros::WallTimer camera_timer_;
+  ros::Subscriber place_sub_, standalone_sub_, features_sub_, pose_sub_, doors_sub_, objects_sub_, scan_sub_,
+      tf_bag_sub_, tf_sub_;
 };
 
 TEST_F(Faults, UnloadAndReloadEveryNodelet)

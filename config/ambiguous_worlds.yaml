@@ -52,3 +52,9 @@ styles:
     description: "a 40 x 30 m ring corridor around a core of identical rooms (plus identical rooms outside)"
     layout: loop
     height: 30.0
+  ambiguous_ring:
+    description: "a square ring corridor around a solid core, 5 identical rooms outside each side: the walls and doors are the same after a 90 deg turn, only the room types differ"
+    layout: ring
+    width: 35.0
+    height: 35.0
+    wall_thickness: 0.1

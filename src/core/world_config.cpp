@@ -103,6 +103,8 @@ const char* worldLayoutName(WorldLayout layout)
       return "t_junction";
     case WorldLayout::LOOP:
       return "loop";
+    case WorldLayout::RING:
+      return "ring";
   }
   return "unknown";
 }
@@ -124,6 +126,10 @@ bool parseWorldLayout(const std::string& name, WorldLayout* layout)
   else if (name == "loop")
   {
     *layout = WorldLayout::LOOP;
+  }
+  else if (name == "ring")
+  {
+    *layout = WorldLayout::RING;
   }
   else
   {
@@ -365,6 +371,58 @@ bool validateWorldConfig(const WorldConfig& c, std::string* error)
             "room_depth.min (" +
             num(need) + " m)";
         return false;
+      }
+      break;
+    }
+    case WorldLayout::RING:
+    {
+      const double need = 2.0 * (c.room_depth.min + c.corridor_width.min) + c.room_width.min;
+      if (c.width < need)
+      {
+        *err = "layout ring: width must be >= 2 * (room_depth.min + corridor_width.min) + room_width.min (" +
+               num(need) + " m)";
+        return false;
+      }
+      if (c.height != c.width)
+      {
+        *err = "layout ring: the building is square, so height must equal width";
+        return false;
+      }
+      if (static_cast<int>(std::lround(c.wall_thickness / c.resolution)) % 2 != 0)
+      {
+        *err = "layout ring: wall_thickness must be an even number of cells (" + num(c.resolution) +
+               " m each), or an odd wall would sit one cell off-centre and break the 90 deg symmetry";
+        return false;
+      }
+      // Every random feature of the geometry would break the symmetry the layout exists for.
+      const std::pair<double, const char*> random_geometry[] = {
+          {c.second_door_probability, "second_door_probability"},
+          {c.neighbour_door_probability, "neighbour_door_probability"},
+          {c.clutter_density, "clutter_density"},
+          {c.wall_roughness, "wall_roughness"},
+          {c.corridor_pier_density, "corridor_pier_density"},
+          {c.door_recess_probability, "door_recess_probability"},
+          {c.door_half_open_probability, "door_half_open_probability"}};
+      for (const auto& g : random_geometry)
+      {
+        if (g.first != 0.0)
+        {
+          *err = std::string("layout ring: ") + g.second + " must be 0 (it would make the quarters differ)";
+          return false;
+        }
+      }
+      if (c.door_open_probability != 0.0 && c.door_open_probability != 1.0)
+      {
+        *err = "layout ring: door_open_probability must be 0 or 1 (all doors open or all closed)";
+        return false;
+      }
+      for (const auto& t : c.room_types)
+      {
+        if (t.centre_table_probability != 0.0)
+        {
+          *err = "layout ring: room type " + t.name + ": centre_table_probability must be 0";
+          return false;
+        }
       }
       break;
     }
@@ -701,7 +759,7 @@ void applyNode(const YAML::Node& n, const std::string& path, WorldConfig* c)
       const std::string name = readString(kv.second, p);
       if (!parseWorldLayout(name, &c->layout))
       {
-        throw ConfigError(p + ": unknown layout '" + name + "' (straight, l_shape, t_junction, loop)");
+        throw ConfigError(p + ": unknown layout '" + name + "' (straight, l_shape, t_junction, loop, ring)");
       }
     }
     else if (key == "outside_unknown")

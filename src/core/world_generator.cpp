@@ -363,6 +363,8 @@ private:
   void layoutLShape();
   void layoutTJunction();
   void layoutLoop();
+  void layoutRing();
+  int ring_door_width_ = 0;  ///< cells; RING: one width for every door
   std::vector<int> splitLength(int length);
   void splitBlock(const Block& block);
   void rasterRegions();
@@ -573,8 +575,39 @@ void Builder::layoutLoop()
   }
 }
 
+void Builder::layoutRing()
+{
+  // Every size is its range's minimum, so that no draw breaks the symmetry; the side is rounded down to whole rooms.
+  const int cw = cells(c_.corridor_width.min);
+  const int d = cells(c_.room_depth.min);
+  const int rw = cells(c_.room_width.min);
+  const int rooms_per_side = std::max(1, (width_ - 2 * (d + cw)) / rw);
+  const int side = 2 * (d + cw) + rooms_per_side * rw;
+  width_ = side;
+  height_ = side;
+  ring_door_width_ = cells(c_.door_width.min);
+  // Each corridor tile spans the ring's full outer edge on its side; the room blocks face only the straight part
+  // between the corners, so every room touches exactly one corridor tile (one candidate door wall).
+  corridors_.push_back({d, d, side - d, d + cw});
+  corridors_.push_back({d, side - d - cw, side - d, side - d});
+  corridors_.push_back({d, d + cw, d + cw, side - d - cw});
+  corridors_.push_back({side - d - cw, d + cw, side - d, side - d - cw});
+  const int a = d + cw;
+  const int b = side - d - cw;
+  blocks_.push_back({{a, 0, b, d}, SIDE_TOP});
+  blocks_.push_back({{a, side - d, b, side}, SIDE_BOTTOM});
+  blocks_.push_back({{0, a, d, b}, SIDE_RIGHT});
+  blocks_.push_back({{side - d, a, side, b}, SIDE_LEFT});
+}
+
 std::vector<int> Builder::splitLength(int length)
 {
+  if (c_.layout == WorldLayout::RING)
+  {
+    // layoutRing() made every block a whole number of rooms long.
+    const int rw = cells(c_.room_width.min);
+    return std::vector<int>(static_cast<std::size_t>(std::max(1, length / rw)), rw);
+  }
   std::vector<int> widths;
   const int wmin = cells(c_.room_width.min);
   const int wmax = cells(c_.room_width.max);
@@ -941,11 +974,19 @@ bool Builder::placeDoor(const Segment& seg, int room_a, int room_b)
   {
     return false;
   }
-  const int wc = std::max(wmin, std::min(avail, cells(rng_.uniform(c_.door_width))));
+  const bool ring = c_.layout == WorldLayout::RING;
+  int wc = std::max(wmin, std::min(avail, ring ? ring_door_width_ : cells(rng_.uniform(c_.door_width))));
+  if (ring && (avail - wc) % 2 != 0 && wc < avail)
+  {
+    // A centred door needs an even margin: otherwise it sits half a cell off-centre, and a room whose twin is
+    // walled the other way round (the end rooms beside a cut corner) gets its door one cell off its twin's.
+    ++wc;
+  }
   const int gap = 2 * cells(c_.door_clearance) + cells(0.3);
   for (int trial = 0; trial < 8; ++trial)
   {
-    const int d0 = rng_.integer(seg.s0, seg.s1 - wc);
+    // RING: centred, so that the doors turn with the walls.
+    const int d0 = ring ? seg.s0 + (avail - wc) / 2 : rng_.integer(seg.s0, seg.s1 - wc);
     bool clash = false;
     for (const auto& d : doors_)
     {
@@ -1141,6 +1182,10 @@ void Builder::rasterDoors()
             ? DoorState::OPEN
             : (u < c_.door_open_probability + c_.door_half_open_probability ? DoorState::HALF_OPEN : DoorState::CLOSED);
     w.hinge_side = rng_.chance(0.5) ? 1 : -1;
+    if (c_.layout == WorldLayout::RING)
+    {
+      w.hinge_side = 1;  // a turn keeps the handedness, so one side for all keeps the leaves symmetric
+    }
     w.opening_angle = w.state == DoorState::OPEN
                           ? PI / 2.0
                           : (w.state == DoorState::HALF_OPEN ? rng_.uniform(c_.half_open_angle) : 0.0);
@@ -2286,6 +2331,9 @@ bool Builder::run(World* world, std::string* error)
       break;
     case WorldLayout::LOOP:
       layoutLoop();
+      break;
+    case WorldLayout::RING:
+      layoutRing();
       break;
   }
   for (const auto& r : corridors_)

@@ -472,6 +472,56 @@ TEST(WorldGenerator, EveryStyleGenerates)
   EXPECT_DOUBLE_EQ(straight.height, 15.0);
 }
 
+/// The ring layout exists for the localization experiment: after a quarter turn about the building's centre the
+/// occupancy grid must be the same cell for cell (walls, door gaps, open leaves), and so must the corridor and
+/// doorway labels; the room types are what differs.
+TEST(WorldGenerator, RingLayoutIsTheSameAfterAQuarterTurn)
+{
+  const std::string path =
+      (fs::path(__FILE__).parent_path().parent_path().parent_path() / "config" / "ambiguous_worlds.yaml").string();
+  if (!fs::exists(path))
+  {
+    GTEST_SKIP() << "style file not found at " << path;
+  }
+  sp::WorldConfig config;
+  std::string error;
+  ASSERT_TRUE(sp::loadWorldConfig(path, "ambiguous_ring", &config, &error)) << error;
+  ASSERT_EQ(config.layout, sp::WorldLayout::RING);
+  int differing_types = 0;
+  for (uint64_t seed : {1, 2, 3})
+  {
+    sp::World w;
+    ASSERT_TRUE(sp::generateWorld(config, seed, &w, &error)) << error;
+    ASSERT_EQ(w.occupancy.rows, w.occupancy.cols);
+    EXPECT_EQ(w.rooms.size(), 21u);  // 5 rooms a side (35 m) and the corridor
+    EXPECT_EQ(w.doors.size(), 20u);
+    cv::Mat turned;
+    cv::rotate(w.occupancy, turned, cv::ROTATE_90_CLOCKWISE);
+    EXPECT_EQ(cv::countNonZero(turned != w.occupancy), 0) << "seed " << seed;
+    const cv::Mat shared = (w.labels == sp::CLASS_CORRIDOR) | (w.labels == sp::CLASS_DOORWAY);
+    cv::Mat shared_turned;
+    cv::rotate(shared, shared_turned, cv::ROTATE_90_CLOCKWISE);
+    EXPECT_EQ(cv::countNonZero(shared_turned != shared), 0) << "seed " << seed;
+    // A room's twin a quarter turn on: the room whose interior holds the turned centre.
+    const double cx = w.origin_x + 0.5 * w.occupancy.cols * w.resolution;
+    const double cy = w.origin_y + 0.5 * w.occupancy.rows * w.resolution;
+    for (std::size_t r = 1; r < w.rooms.size(); ++r)
+    {
+      const sp::WorldRect& in = w.rooms[r].interior.at(0);
+      const double x = 0.5 * (in.x_min + in.x_max) - cx;
+      const double y = 0.5 * (in.y_min + in.y_max) - cy;
+      int twin = -1;
+      for (std::size_t q = 1; q < w.rooms.size(); ++q)
+      {
+        twin = w.rooms[q].contains(cx - y, cy + x) ? static_cast<int>(q) : twin;
+      }
+      ASSERT_GT(twin, 0) << "room " << r << " has no twin";
+      differing_types += w.rooms[r].type != w.rooms[static_cast<std::size_t>(twin)].type ? 1 : 0;
+    }
+  }
+  EXPECT_GT(differing_types, 20) << "the room types should tell the quarters apart";
+}
+
 TEST(WorldGenerator, StyleFileDefaultsMatchTheBuiltInDefaults)
 {
   const std::string path = stylesPath();
@@ -658,6 +708,11 @@ TEST(WorldConfig, BadConfigsGiveClearErrors)
       {"defaults: {wall_roughness: 1.5}", "", "wall_roughness"},
       {"defaults: {corridor_pier_depth: [0.5, 0.1]}", "", "corridor_pier_depth"},
       {"defaults: {chair_radius: 0.1}", "", "chair_radius: expected [min, max]"},
+      {"defaults: {layout: ring, width: 30, height: 20}", "", "layout ring: the building is square"},
+      {"defaults: {layout: ring, width: 14, height: 14}", "", "layout ring: width must be >="},
+      {"defaults: {layout: ring, width: 40, height: 40}", "", "layout ring: wall_thickness must be an even number"},
+      {"defaults: {layout: ring, width: 40, height: 40, wall_thickness: 0.1}", "",
+       "layout ring: second_door_probability must be 0"},
   };
   for (const auto& c : cases)
   {
@@ -693,8 +748,8 @@ TEST(WorldConfig, GenerateRejectsInvalidConfigs)
 
 TEST(WorldConfig, NamesRoundTrip)
 {
-  for (auto layout :
-       {sp::WorldLayout::STRAIGHT, sp::WorldLayout::L_SHAPE, sp::WorldLayout::T_JUNCTION, sp::WorldLayout::LOOP})
+  for (auto layout : {sp::WorldLayout::STRAIGHT, sp::WorldLayout::L_SHAPE, sp::WorldLayout::T_JUNCTION,
+                      sp::WorldLayout::LOOP, sp::WorldLayout::RING})
   {
     sp::WorldLayout parsed = sp::WorldLayout::LOOP;
     ASSERT_TRUE(sp::parseWorldLayout(sp::worldLayoutName(layout), &parsed));
@@ -703,7 +758,7 @@ TEST(WorldConfig, NamesRoundTrip)
   sp::WorldLayout parsed = sp::WorldLayout::LOOP;
   EXPECT_TRUE(sp::parseWorldLayout("office_corridor", &parsed));
   EXPECT_EQ(parsed, sp::WorldLayout::STRAIGHT);
-  EXPECT_FALSE(sp::parseWorldLayout("ring", &parsed));
+  EXPECT_FALSE(sp::parseWorldLayout("spiral", &parsed));
   EXPECT_EQ(sp::placeClassId("printer"), 9);
   EXPECT_EQ(sp::placeClassId("stairs"), 10);
   EXPECT_EQ(sp::placeClassId("garage"), -1);

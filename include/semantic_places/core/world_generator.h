@@ -101,10 +101,18 @@ enum class WorldLayout
   STRAIGHT,    ///< one straight double-loaded corridor along the long axis (style "office_corridor")
   L_SHAPE,     ///< an L-shaped building of two wings, each with a central corridor
   T_JUNCTION,  ///< a T-shaped building: a long top wing and a stem, corridors meeting in a T junction
-  LOOP         ///< a ring corridor around a core of rooms, with rooms between the ring and the facade
+  LOOP,        ///< a ring corridor around a core of rooms, with rooms between the ring and the facade
+  /// A square ring corridor around a solid core, one row of rooms of equal size outside each side (corners cut),
+  /// every door centred on its room's corridor wall with the same width and hinge side: the walls and doors are
+  /// invariant under a 90 deg turn about the centre, cell for cell, so only the room types tell the four quarters
+  /// apart. The side is width, rounded down to whole rooms: 2 (room_depth.min + corridor_width.min) +
+  /// n room_width.min. Doors are door_width.min wide (one cell more where that centres them exactly). The config
+  /// must have no random geometry (validateWorldConfig() names what is not 0). For the localization experiment
+  /// (issue 5: "geometrically ambiguous" buildings).
+  RING
 };
 
-/// Name of a layout ("straight", "l_shape", "t_junction", "loop").
+/// Name of a layout ("straight", "l_shape", "t_junction", "loop", "ring").
 const char* worldLayoutName(WorldLayout layout);
 /// Parses a layout name; also accepts "office_corridor" for STRAIGHT. Returns false for unknown names.
 bool parseWorldLayout(const std::string& name, WorldLayout* layout);

@@ -9,7 +9,7 @@
 default_style: loop
 
 defaults:
-  layout: loop                  # straight (alias office_corridor) | l_shape | t_junction | loop
+  layout: loop                  # straight (alias office_corridor) | l_shape | t_junction | loop | ring (square, 90 deg symmetric; config/ambiguous_worlds.yaml)
   width: 60.0                   # m, building extent along x, facade to facade
   height: 40.0                  # m, building extent along y
   margin: 1.0                   # m, unknown border around the building in the map

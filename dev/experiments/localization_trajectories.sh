@@ -26,8 +26,9 @@ if [ ! -x "$BIN/localization_experiment" ]; then
 fi
 mkdir -p "$OUT"
 cfg="$root/config/ambiguous_worlds.yaml"
+# LASER_ALPHA (env): the laser tempering of every filter with a laser (default 0.2, the README's first tables)
 common="--runs 1 --particles 10000 --laser-sigma 0.5 --laser-max-corr 1.0 --laser-decimation 20 --alpha 0.5
-  --laser-alpha 0.2 --estimate cluster"
+  --laser-alpha ${LASER_ALPHA:-0.2} --estimate cluster"
 rates="--recovery-alpha-slow 0.05 --recovery-alpha-fast 0.5 --recovery-max-fraction 0.1"
 worlds=${WORLDS:-"corridor_3:ambiguous_corridor:3 loop_3:ambiguous_loop:3 loop_4:ambiguous_loop:4"}
 filters=${FILTERS:-"sl l lu"}

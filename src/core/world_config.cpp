@@ -394,7 +394,8 @@ bool validateWorldConfig(const WorldConfig& c, std::string* error)
                " m each), or an odd wall would sit one cell off-centre and break the 90 deg symmetry";
         return false;
       }
-      // Every random feature of the geometry would break the symmetry the layout exists for.
+      // Random walls, doors and furniture would break the symmetry the layout exists for (floor_wall objects are
+      // the style's job: ambiguous_ring gives them probability 0).
       const std::pair<double, const char*> random_geometry[] = {
           {c.second_door_probability, "second_door_probability"},
           {c.neighbour_door_probability, "neighbour_door_probability"},

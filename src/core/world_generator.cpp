@@ -364,7 +364,6 @@ private:
   void layoutTJunction();
   void layoutLoop();
   void layoutRing();
-  int ring_door_width_ = 0;  ///< cells; RING: one width for every door
   std::vector<int> splitLength(int length);
   void splitBlock(const Block& block);
   void rasterRegions();
@@ -585,7 +584,6 @@ void Builder::layoutRing()
   const int side = 2 * (d + cw) + rooms_per_side * rw;
   width_ = side;
   height_ = side;
-  ring_door_width_ = cells(c_.door_width.min);
   // Each corridor tile spans the ring's full outer edge on its side; the room blocks face only the straight part
   // between the corners, so every room touches exactly one corridor tile (one candidate door wall).
   corridors_.push_back({d, d, side - d, d + cw});
@@ -975,7 +973,7 @@ bool Builder::placeDoor(const Segment& seg, int room_a, int room_b)
     return false;
   }
   const bool ring = c_.layout == WorldLayout::RING;
-  int wc = std::max(wmin, std::min(avail, ring ? ring_door_width_ : cells(rng_.uniform(c_.door_width))));
+  int wc = std::max(wmin, std::min(avail, ring ? cells(c_.door_width.min) : cells(rng_.uniform(c_.door_width))));
   if (ring && (avail - wc) % 2 != 0 && wc < avail)
   {
     // A centred door needs an even margin: otherwise it sits half a cell off-centre, and a room whose twin is
@@ -1184,7 +1182,9 @@ void Builder::rasterDoors()
     w.hinge_side = rng_.chance(0.5) ? 1 : -1;
     if (c_.layout == WorldLayout::RING)
     {
-      w.hinge_side = 1;  // a turn keeps the handedness, so one side for all keeps the leaves symmetric
+      // A turn keeps the handedness, so one side for all keeps the leaves symmetric. The draw above still happens,
+      // so the random stream, and with it the objects placed later, stays as measured.
+      w.hinge_side = 1;
     }
     w.opening_angle = w.state == DoorState::OPEN
                           ? PI / 2.0

@@ -107,7 +107,8 @@ enum class WorldLayout
   /// invariant under a 90 deg turn about the centre, cell for cell, so only the room types tell the four quarters
   /// apart. The side is width, rounded down to whole rooms: 2 (room_depth.min + corridor_width.min) +
   /// n room_width.min. Doors are door_width.min wide (one cell more where that centres them exactly). The config
-  /// must have no random geometry (validateWorldConfig() names what is not 0). For the localization experiment
+  /// must have no random walls, doors or furniture (validateWorldConfig() names what is not 0); floor_wall objects
+  /// occupy map cells and are not checked, so the style must give them probability 0. For the localization experiment
   /// (issue 5: "geometrically ambiguous" buildings).
   RING
 };

@@ -687,6 +687,7 @@ std::vector<ConfigKey> configKeys(RunConfig* c)
       {"motion", "stop_probability", K::DOUBLE, &m.stop_probability, "at a reached goal"},
       {"motion", "stop_duration", K::RANGE, &m.stop_duration, "s, [min, max]"},
       {"motion", "turn_probability", K::DOUBLE, &m.turn_probability, "turn on the spot at a goal"},
+      {"motion", "look_around", K::BOOL, &m.look_around, "a full circle at the first goal in each room"},
       {"motion", "transit_stop_rate", K::DOUBLE, &m.transit_stop_rate, "1/s"},
       {"motion", "transit_stop_duration", K::RANGE, &m.transit_stop_duration, "s, [min, max]"},
       {"odometry", "alpha1", K::DOUBLE, &o.alpha1, "rad^2 per rad"},
@@ -2268,7 +2269,8 @@ enum class Mode
   FOLLOW,
   PAUSE,
   STOP,
-  TURN
+  TURN,
+  LOOK  ///< a full circle on the spot (MotionConfig::look_around), then the mode drawn at the goal
 };
 
 /// Sample times of one stream: k / rate in integer nanoseconds.
@@ -2326,6 +2328,11 @@ bool RunSimulator::run(RunSink* sink, std::string* error)
   double mode_until = 0.0;
   double deadline = 0.0;
   double turn_target = 0.0;
+  int goal_room = -1;            // room of the current goal
+  std::set<int> looked_around;   // rooms in which the full circle was turned
+  double look_turned = 0.0;      // rad turned so far in LOOK
+  Mode after_look = Mode::PLAN;  // mode drawn at the goal, entered after LOOK
+  double look_hold = 0.0;        // s of STOP drawn at the goal, served after LOOK
   std::vector<PathPoint> path;
   std::vector<double> seg_len;
   std::size_t seg = 0;
@@ -2423,6 +2430,7 @@ bool RunSimulator::run(RunSink* sink, std::string* error)
         continue;
       }
       path = p;
+      goal_room = room;
       seg_len.assign(path.size(), 0.0);
       double total_len = 0.0;
       for (std::size_t k = 0; k + 1 < path.size(); ++k)
@@ -2495,6 +2503,15 @@ bool RunSimulator::run(RunSink* sink, std::string* error)
         if (mode == Mode::PLAN && after_pause == Mode::TURN)
         {
           mode = Mode::TURN;
+        }
+        // The survey comes first; the draws above are the same with or without it.
+        if (m.look_around && goal_room > 0 && looked_around.insert(goal_room).second)
+        {
+          after_look = mode;
+          look_hold = mode == Mode::STOP ? mode_until - now : 0.0;
+          look_turned = 0.0;
+          mode = Mode::LOOK;
+          ++stats_.look_arounds;
         }
       }
       else if (now > deadline)
@@ -2587,7 +2604,25 @@ bool RunSimulator::run(RunSink* sink, std::string* error)
         w_des = clampValue(w_des, -w_brake, w_brake);
       }
     }
-    if (mode != Mode::FOLLOW && mode != Mode::TURN)
+    if (mode == Mode::LOOK)
+    {
+      const double alpha = TWO_PI - look_turned;  // left to turn, counter-clockwise
+      if (v > 0.0)
+      {
+        w_des = 0.0;  // come to a halt at the goal first: the circle is turned on the spot
+      }
+      else if (alpha < 0.02 && std::fabs(w) < 0.05)
+      {
+        mode = after_look;
+        mode_until = now + look_hold;
+      }
+      else
+      {
+        w_des = std::min(m.max_angular_speed,
+                         std::min(2.0 * alpha, std::sqrt(2.0 * m.angular_acceleration * std::max(0.0, alpha))));
+      }
+    }
+    if (mode != Mode::FOLLOW && mode != Mode::TURN && mode != Mode::LOOK)
     {
       v_des = 0.0;
       w_des = 0.0;
@@ -2598,6 +2633,10 @@ bool RunSimulator::run(RunSink* sink, std::string* error)
     const double v_prev = v;
     v = std::fabs(v_des - v) <= dv_max ? v_des : v + (v_des > v ? dv_max : -dv_max);
     w = std::fabs(w_des - w) <= dw_max ? w_des : w + (w_des > w ? dw_max : -dw_max);
+    if (mode == Mode::LOOK && v == 0.0)
+    {
+      look_turned += w * dt;  // on the spot only; signed, so a clockwise drift while halting is made up
+    }
     // Safety: brake when the points ahead within the braking distance come closer to an obstacle than
     // robot_radius + SAFETY_MARGIN (and closer than the robot is now), so that tracking errors never make the
     // body touch anything.

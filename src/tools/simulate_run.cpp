@@ -378,6 +378,7 @@ int main(int argc, char** argv)
   args.flag("kinect", "simulate organized depth clouds (/camera/depth/points)");
   args.option("furniture-objects", "a,b",
               "with --camera, also report these furniture kinds as objects (bench, counter, desk, table; ours)");
+  args.flag("look-around", "turn a full circle at the first goal in each room (motion.look_around)");
   args.flag("closed-leaf-centred",
             "render closed door leaves on the wall's centre line, set back from both wall faces (default: their "
             "occupied cells, flush with one face)");
@@ -493,6 +494,10 @@ int main(int argc, char** argv)
   if (args.has("closed-leaf-centred"))
   {
     config.extrusion.closed_leaf_centred = true;
+  }
+  if (args.has("look-around"))
+  {
+    config.motion.look_around = true;
   }
   if (!config.validate(&error))
   {

@@ -394,6 +394,56 @@ TEST(RunSimulator, RobotVisitsRoomsThroughDoorwaysAndStops)
   EXPECT_DOUBLE_EQ(c.progress.back(), 1.0);
 }
 
+TEST(RunSimulator, RobotLooksAroundOnceInEachRoomWhenAsked)
+{
+  // Full circles on the spot, found in the scans' true poses: counter-clockwise runs with the position unchanged
+  // (a turn to a heading after the circle may go either way, so each run ends at a clockwise step).
+  auto fullCircles = [](const Collector& c, std::vector<int>* rooms)
+  {
+    int n = 0;
+    double turned = 0.0;
+    for (std::size_t i = 1; i <= c.scans.size(); ++i)
+    {
+      const ScanSample* a = &c.scans[i - 1];
+      const double step =
+          i < c.scans.size() ? std::remainder(c.scans[i].truth.theta - a->truth.theta, 2.0 * M_PI) : 0.0;
+      const bool still =
+          i < c.scans.size() && std::hypot(c.scans[i].truth.x - a->truth.x, c.scans[i].truth.y - a->truth.y) < 1e-9;
+      if (still && step >= 0.0)
+      {
+        turned += step;
+        continue;
+      }
+      if (turned > 2.0 * M_PI - 0.05)
+      {
+        ++n;
+        rooms->push_back(a->room_id);
+      }
+      turned = 0.0;
+    }
+    return n;
+  };
+  RunConfig config;
+  config.duration = 240.0;
+  RunSimulator plain_sim;
+  const Collector plain = runOnce(generatedWorld(), config, &plain_sim);
+  config.motion.look_around = true;
+  RunSimulator sim;
+  const Collector looking = runOnce(generatedWorld(), config, &sim);
+  std::vector<int> rooms, plain_rooms;
+  EXPECT_EQ(fullCircles(plain, &plain_rooms), 0);  // a turn at a goal is to a heading, at most half a circle
+  EXPECT_EQ(plain_sim.statistics().look_arounds, 0);
+  const int circles = fullCircles(looking, &rooms);
+  EXPECT_GE(circles, 2);
+  EXPECT_EQ(circles, sim.statistics().look_arounds);
+  // In rooms, not the corridor (room 0), and once per room.
+  for (const int r : rooms)
+  {
+    EXPECT_GT(r, 0);
+  }
+  EXPECT_EQ(std::set<int>(rooms.begin(), rooms.end()).size(), rooms.size());
+}
+
 TEST(RunSimulator, SameSeedSameRunOtherSensorsDoNotChangeIt)
 {
   RunConfig config;

@@ -108,6 +108,10 @@ struct MotionConfig
   double turn_probability = 0.5;               ///< chance to turn on the spot to a random heading at a goal
   double transit_stop_rate = 0.01;             ///< 1/s, rate of short pauses while driving (Poisson)
   WorldRange transit_stop_duration{1.0, 3.0};  ///< s, uniform
+
+  /// At the first goal reached in each room (not the corridor), halt and turn one full circle on the spot before
+  /// anything else: a robot surveying a room for its objects. Off by default (runs are then unchanged, draw for draw).
+  bool look_around = false;
 };
 
 /// Odometry noise (Probabilistic Robotics Table 5.6 with variances linear in the increments, see the file comment).
@@ -417,6 +421,7 @@ struct RunStatistics
   int stops = 0;                 ///< stops at goals and pauses in transit
   int goals_reached = 0;
   int goals_abandoned = 0;      ///< no route, or not reached in time
+  int look_arounds = 0;         ///< full circles turned at a room's first goal (MotionConfig::look_around)
   int room_changes = 0;         ///< transitions between room interiors (through doorways)
   int safety_brakes = 0;        ///< control steps in which the safety check braked
   std::set<int> rooms_visited;  ///< room ids whose interior the robot entered (0 = corridor)

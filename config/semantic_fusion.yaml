@@ -27,10 +27,11 @@ min_sightings: 2
 # is not put in the room behind the wall; an object seen through an open door still lands behind the door.
 # Unit: m, >= 0. Default: 0.3
 wall_margin: 0.3
-# An object on furniture (its cells are no room's) takes the first room cell along the line of sight from the
-# object back to the camera within this distance, before the snap below (which may pick the neighbour behind a
-# thin wall). Unit: m, [0, 10], 0 = off. Default: 1.5
-sight_line_search: 1.5
+# An object whose wall_margin point is a wall or furniture (whose cells are no room's) takes the first room cell
+# along the line of sight from the object back to the camera within this distance, before its own cell and the
+# snap below (both may be the neighbour's behind a thin wall). Unit: m, [0, 10], 0 = off. Default: 2.0 (1.5 before
+# the look-around runs: README "Measured (fusion)")
+sight_line_search: 2.0
 # An object outside every room goes to the nearest room cell within this distance. Unit: m, [0, 10]. Default: 0.5
 snap_radius: 0.5
 

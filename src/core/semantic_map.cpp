@@ -323,6 +323,26 @@ int SemanticMap::roomOfObject(double x, double y, bool has_sensor, double sx, do
   const double dx = x - sx;
   const double dy = y - sy;
   const double d = has_sensor ? std::hypot(dx, dy) : 0.0;
+  // The first room cell on the line of sight back towards the camera, from t0 up to sight_line_search from the
+  // object (0: none). The camera saw the object, so that is the room it stands in.
+  auto alongSightLine = [&](double t0)
+  {
+    if (!(d > 1e-6) || !(config_.sight_line_search > 0.0))
+    {
+      return 0;
+    }
+    const double reach = std::min(config_.sight_line_search, d);
+    const double step = 0.5 * resolution_;
+    for (double t = t0 + step; t <= reach; t += step)
+    {
+      const int on_line = roomAt(x - dx / d * t, y - dy / d * t);
+      if (on_line > 0)
+      {
+        return on_line;
+      }
+    }
+    return 0;
+  };
   if (d > 1e-6 && config_.wall_margin > 0.0)
   {
     // Range noise puts an object on a wall behind it: look a little back towards the camera first.
@@ -332,26 +352,26 @@ int SemanticMap::roomOfObject(double x, double y, bool has_sensor, double sx, do
     {
       return id;
     }
+    // In front of the object is a wall or furniture (a bench 0.9 m deep: its cells are no room's). The estimate's
+    // own cell may be the neighbour's behind the thin wall at the back of the bench, so the line of sight comes
+    // first.
+    const int on_line = alongSightLine(back);
+    if (on_line > 0)
+    {
+      return on_line;
+    }
   }
   const int id = roomAt(x, y);
   if (id > 0)
   {
     return id;
   }
-  if (d > 1e-6 && config_.sight_line_search > 0.0)
+  if (!(config_.wall_margin > 0.0))
   {
-    // On furniture (a bench 0.9 m deep) the object's cells belong to no room, and the nearest room cell in any
-    // direction may be the neighbour's behind a thin wall. The camera saw it, so the first room cell along the line
-    // of sight is the room it stands in.
-    const double reach = std::min(config_.sight_line_search, d);
-    const double step = 0.5 * resolution_;
-    for (double t = std::min(config_.wall_margin, d) + step; t <= reach; t += step)
+    const int on_line = alongSightLine(0.0);
+    if (on_line > 0)
     {
-      const int on_line = roomAt(x - dx / d * t, y - dy / d * t);
-      if (on_line > 0)
-      {
-        return on_line;
-      }
+      return on_line;
     }
   }
   if (config_.snap_radius <= 0.0)

@@ -201,6 +201,8 @@ int main(int argc, char** argv)
   args.option("furniture-objects", "a,b",
               "the camera also reports these furniture kinds as objects (ours: bench, counter, desk, table; the masses "
               "need them: learn_masses --furniture-objects)");
+  args.flag("look-around",
+            "the robot turns a full circle at its first goal in each room (motion.look_around; default: it does not)");
   args.flag("verbose", "print every visited room's decision and masses");
   args.flag("json", "print one JSON object instead of the tables");
   args.option("json-out", "F", "also write the JSON object to this file");
@@ -330,6 +332,7 @@ int main(int argc, char** argv)
   const std::size_t m = masses.classes.size();
   std::vector<std::vector<int>> confusion(m, std::vector<int>(m + 1, 0));  // last column: unknown
   int visited_rooms = 0, correct = 0, unvisited = 0, seen_only = 0, unvisited_vacuous = 0, skipped_classes = 0;
+  int unvisited_false_alarm_evidence = 0;  // unobserved rooms whose evidence is only from false-alarm instances
   double update_seconds = 0.0;
   std::size_t updates = 0;
   nlohmann::json per_world = nlohmann::json::array();
@@ -399,6 +402,7 @@ int main(int argc, char** argv)
     rc.duration = duration;
     rc.seed = static_cast<uint64_t>(run_seed);
     rc.camera = true;
+    rc.motion.look_around = args.has("look-around");
     sp::RunSimulator sim;
     if (!sim.setup(world, rc, &error))
     {
@@ -474,10 +478,26 @@ int main(int argc, char** argv)
           }
         }
         unvisited_vacuous += vacuous ? 1 : 0;
+        // Where the evidence came from: an instance with no world object of its type within 1 m is the
+        // simulated detector's false alarm (seen min_sightings times), not a true object fused across a wall.
+        bool false_alarms_only = !vacuous;
+        for (const auto& lm : map.landmarks())
+        {
+          if (lm.room != best_seg || vacuous)
+          {
+            continue;
+          }
+          for (const auto& o : world.objects)
+          {
+            false_alarms_only = false_alarms_only && !(o.type == lm.type && std::hypot(o.x - lm.x, o.y - lm.y) < 1.0);
+          }
+        }
+        unvisited_false_alarm_evidence += false_alarms_only ? 1 : 0;
         if (!vacuous && args.has("verbose"))
         {
           std::cout << "  room " << room.id << " (segment " << best_seg << ") " << room.type
-                    << ": neither visited nor seen, but has evidence (see the instances of its segment)\n";
+                    << ": neither visited nor seen, but has evidence"
+                    << (false_alarms_only ? " from false alarms only" : "") << " (see the instances of its segment)\n";
         }
         continue;
       }
@@ -501,7 +521,8 @@ int main(int argc, char** argv)
         {
           if (o.room_id == room.id)
           {
-            std::cout << " " << o.type << "@" << std::setprecision(2) << o.z << (sink.seen.count(o.id) ? "+" : "-");
+            std::cout << " " << o.type << "@" << std::setprecision(2) << o.z << (sink.seen.count(o.id) ? "+" : "-")
+                      << "(" << std::setprecision(3) << o.x << "," << o.y << ")";
           }
         }
         std::cout << "\n";
@@ -532,6 +553,7 @@ int main(int argc, char** argv)
   j["unobserved_rooms"] = unvisited;
   j["seen_not_visited_rooms"] = seen_only;
   j["unvisited_vacuous"] = unvisited_vacuous;
+  j["unvisited_false_alarm_evidence"] = unvisited_false_alarm_evidence;
   j["classes"] = masses.classes;
   j["confusion"] = confusion;
   j["mean_update_us"] = updates > 0 ? 1e6 * update_seconds / updates : 0.0;
@@ -548,6 +570,7 @@ int main(int argc, char** argv)
                    {"require_support", fc.require_support},
                    {"area_weight", fc.area_weight},
                    {"sight_line_search", fc.sight_line_search},
+                   {"look_around", args.has("look-around")},
                    {"place_class_map", fc.place_class_map.toString()},
                    {"duration", duration}};
   if (args.has("json"))
@@ -559,7 +582,8 @@ int main(int argc, char** argv)
     std::cout << std::fixed << std::setprecision(1) << "visited rooms labelled right: " << correct << "/"
               << visited_rooms << " = " << 100.0 * accuracy << " %\n"
               << "rooms neither visited nor seen with m_uh = 1 for every class: " << unvisited_vacuous << "/"
-              << unvisited << "\n"
+              << unvisited << " (of the others, evidence from false alarms only: " << unvisited_false_alarm_evidence
+              << ")\n"
               << "rooms seen through a door, not visited (not scored): " << seen_only << "\n"
               << "mean object update: " << std::setprecision(2) << j["mean_update_us"].get<double>() << " us\n"
               << "confusion (rows: truth, columns: decided; ? = unknown)\n"

@@ -212,6 +212,28 @@ TEST(SemanticMap, ObjectOnDeepFurnitureGoesToTheRoomItWasSeenIn)
   }
 }
 
+TEST(SemanticMap, ObjectOnDeepFurnitureEstimatedBehindTheWallStaysOnTheCameraSide)
+{
+  // The bench of the test above; range noise puts the monitor at its back 0.15 m beyond the thin wall, on one of
+  // room 2's cells. 0.3 m back towards the camera is the bench (no room's), so the line of sight decides before the
+  // estimate's own cell: room 1. Without the search the own cell wins.
+  cv::Mat l = labels();
+  l(cv::Rect(42, 5, 8, 10)).setTo(0);
+  for (const double search : {0.0, 2.0})
+  {
+    auto c = config();
+    c.sight_line_search = search;
+    SemanticMap m(table(), c);
+    std::string error;
+    ASSERT_TRUE(m.setRooms(l, {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
+    m.addObject(seen("monitor", 5.15, 4.0, 2.0, 4.0));
+    m.addObject(seen("monitor", 5.15, 4.0, 2.0, 4.0));
+    const int right = search > 0.0 ? 1 : 2;
+    expectMass(m.room(right)->total[0], 0.6, 0.0, 0.4);
+    expectMass(m.room(3 - right)->total[0], 0.0, 0.0, 1.0, 0.0);
+  }
+}
+
 TEST(SemanticMap, IgnoresLowScoresAndUnknownTypes)
 {
   SemanticMap m = makeMap();

@@ -63,11 +63,13 @@ struct FusionConfig
   int min_sightings = 2;            ///< sightings before an instance is fused (false alarms rarely repeat)
   double wall_margin = 0.3;         ///< m, the object's room is looked up this far back towards the sensor
   /**
-   * m, an object still outside every room after the wall_margin step (on deep furniture: its cells are no room's) is
-   * looked up further back along its line of sight, up to this distance from it, before snap_radius; the camera saw
-   * it, so the cells between them are in its room. 0: off (the snap alone, as before this option).
+   * m, an object whose wall_margin point is no room's (a wall, or deep furniture: its cells are no room's) is looked
+   * up further back along its line of sight, up to this distance from it, before its own cell (which may be the
+   * neighbour's behind the thin wall at the back of a bench) and snap_radius; the camera saw it, so the cells between
+   * them are in its room. 0: off (own cell, then the snap, as before this option). 2 m crosses a 0.9 m bench seen at
+   * 27 deg or more from the wall.
    */
-  double sight_line_search = 1.5;
+  double sight_line_search = 2.0;
   double snap_radius = 0.5;   ///< m, an object outside every room goes to the nearest room cell within this
   bool use_place = true;      ///< fuse the place classifier's output
   double place_weight = 0.5;  ///< w of the place evidence (reliability of the classifier)

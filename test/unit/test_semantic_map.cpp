@@ -184,53 +184,35 @@ TEST(SemanticMap, ObjectOnAWallIsNotPutBehindIt)
 TEST(SemanticMap, ObjectOnDeepFurnitureGoesToTheRoomItWasSeenIn)
 {
   // A bench 0.8 m deep against room 1's wall (x in [4.2, 5), y in [3.5, 4.5)): its cells are no room's, like
-  // furniture in a segmentation of the occupancy map. The monitor at its back is 0.25 m from room 2's cells
-  // behind the thin wall and 0.65 m from room 1's in front of the bench.
+  // furniture in a segmentation of the occupancy map. The camera is at (2, 4), in room 1.
   cv::Mat l = labels();
   l(cv::Rect(42, 5, 8, 10)).setTo(0);
-  for (const double search : {0.0, 1.5})
+  struct Case
+  {
+    double x;       // estimate of the monitor at the bench's back
+    double search;  // sight_line_search
+    int room;       // the room it is fused into
+    const char* why;
+  };
+  const Case cases[] = {
+      {4.85, 1.5, 1, "on the bench: the first room cell along the line of sight is room 1's, in front of the bench"},
+      {4.85, 0.0, 2, "without the search the nearest room cell within snap_radius wins: the neighbour behind the wall"},
+      {5.15, 2.0, 1,
+       "range noise, 0.15 m beyond the wall on room 2's cells: 0.3 m back is the bench, so the line of "
+       "sight decides before the estimate's own cell"},
+      {5.15, 0.0, 2, "without the search the estimate's own cell wins"}};
+  for (const Case& k : cases)
   {
     auto c = config();
-    c.sight_line_search = search;
+    c.sight_line_search = k.search;
     SemanticMap m(table(), c);
     std::string error;
     ASSERT_TRUE(m.setRooms(l, {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
-    m.addObject(seen("monitor", 4.85, 4.0, 2.0, 4.0));
-    m.addObject(seen("monitor", 4.85, 4.0, 2.0, 4.0));
-    if (search > 0.0)
-    {
-      // Along the line of sight back to the camera the first room cell is room 1's, in front of the bench.
-      expectMass(m.room(1)->total[0], 0.6, 0.0, 0.4);
-      expectMass(m.room(2)->total[0], 0.0, 0.0, 1.0, 0.0);
-    }
-    else
-    {
-      // Without the search the nearest room cell within snap_radius wins: the neighbour behind the wall.
-      expectMass(m.room(2)->total[0], 0.6, 0.0, 0.4);
-      expectMass(m.room(1)->total[0], 0.0, 0.0, 1.0, 0.0);
-    }
-  }
-}
-
-TEST(SemanticMap, ObjectOnDeepFurnitureEstimatedBehindTheWallStaysOnTheCameraSide)
-{
-  // The bench of the test above; range noise puts the monitor at its back 0.15 m beyond the thin wall, on one of
-  // room 2's cells. 0.3 m back towards the camera is the bench (no room's), so the line of sight decides before the
-  // estimate's own cell: room 1. Without the search the own cell wins.
-  cv::Mat l = labels();
-  l(cv::Rect(42, 5, 8, 10)).setTo(0);
-  for (const double search : {0.0, 2.0})
-  {
-    auto c = config();
-    c.sight_line_search = search;
-    SemanticMap m(table(), c);
-    std::string error;
-    ASSERT_TRUE(m.setRooms(l, {}, 0.1, 0.0, 0.0, 0.0, &error)) << error;
-    m.addObject(seen("monitor", 5.15, 4.0, 2.0, 4.0));
-    m.addObject(seen("monitor", 5.15, 4.0, 2.0, 4.0));
-    const int right = search > 0.0 ? 1 : 2;
-    expectMass(m.room(right)->total[0], 0.6, 0.0, 0.4);
-    expectMass(m.room(3 - right)->total[0], 0.0, 0.0, 1.0, 0.0);
+    m.addObject(seen("monitor", k.x, 4.0, 2.0, 4.0));
+    m.addObject(seen("monitor", k.x, 4.0, 2.0, 4.0));
+    SCOPED_TRACE(k.why);
+    expectMass(m.room(k.room)->total[0], 0.6, 0.0, 0.4);
+    expectMass(m.room(3 - k.room)->total[0], 0.0, 0.0, 1.0, 0.0);
   }
 }
 

@@ -483,13 +483,10 @@ int main(int argc, char** argv)
         bool false_alarms_only = !vacuous;
         for (const auto& lm : map.landmarks())
         {
-          if (lm.room != best_seg || vacuous)
-          {
-            continue;
-          }
           for (const auto& o : world.objects)
           {
-            false_alarms_only = false_alarms_only && !(o.type == lm.type && std::hypot(o.x - lm.x, o.y - lm.y) < 1.0);
+            false_alarms_only = false_alarms_only &&
+                                !(lm.room == best_seg && o.type == lm.type && std::hypot(o.x - lm.x, o.y - lm.y) < 1.0);
           }
         }
         unvisited_false_alarm_evidence += false_alarms_only ? 1 : 0;

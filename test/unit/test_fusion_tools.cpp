@@ -230,12 +230,12 @@ TEST_F(FusionTools, RoomAreaAndSightLineLabelMoreVisitedRoomsRight)
     runs[i].false_alarm_only = j.at("unvisited_false_alarm_evidence").get<int>();
   }
   // Measured (of 95): area 78 -> 84, sight line 80 -> 84; the shipped setting 88.4 %; with the camera also reporting
-  // desks, benches and counters (furniture objects) 88 (92.6 %); looking around, 79 of the 83 rooms it visits.
+  // desks, benches and counters (furniture objects) 88 (92.6 %); looking around, 82 of the 85 rooms it visits.
   EXPECT_GE(runs[2].correct, runs[0].correct + 4);
   EXPECT_GE(runs[2].correct, runs[1].correct + 3);
   EXPECT_GE(runs[2].correct, 81);  // 85 % of 95
   EXPECT_GE(runs[3].correct, runs[2].correct + 3);
-  EXPECT_GE(runs[4].visited, 75);  // fewer rooms in 600 s, each circle takes about 10 s
+  EXPECT_GE(runs[4].visited, 75);  // fewer rooms in 600 s, each circle takes over 8 s
   EXPECT_GE(100 * runs[4].correct, 95 * runs[4].visited);
   // Rooms never observed keep m_uh = 1: with the line-of-sight lookup no object lands across a wall; without it
   // the snap to the nearest room cell puts 17 there. The only exception allowed is the detector's own error: a

@@ -398,9 +398,10 @@ TEST(RunSimulator, RobotLooksAroundOnceInEachRoomWhenAsked)
 {
   // Full circles on the spot, found in the scans' true poses: counter-clockwise runs with the position unchanged
   // (a turn to a heading after the circle may go either way, so each run ends at a clockwise step).
-  auto fullCircles = [](const Collector& c, std::vector<int>* rooms)
+  // Returns the room of each.
+  auto fullCircles = [](const Collector& c)
   {
-    int n = 0;
+    std::vector<int> rooms;
     double turned = 0.0;
     for (std::size_t i = 1; i <= c.scans.size(); ++i)
     {
@@ -416,12 +417,11 @@ TEST(RunSimulator, RobotLooksAroundOnceInEachRoomWhenAsked)
       }
       if (turned > 2.0 * M_PI - 0.05)
       {
-        ++n;
-        rooms->push_back(a->room_id);
+        rooms.push_back(a->room_id);
       }
       turned = 0.0;
     }
-    return n;
+    return rooms;
   };
   RunConfig config;
   config.duration = 240.0;
@@ -430,12 +430,11 @@ TEST(RunSimulator, RobotLooksAroundOnceInEachRoomWhenAsked)
   config.motion.look_around = true;
   RunSimulator sim;
   const Collector looking = runOnce(generatedWorld(), config, &sim);
-  std::vector<int> rooms, plain_rooms;
-  EXPECT_EQ(fullCircles(plain, &plain_rooms), 0);  // a turn at a goal is to a heading, at most half a circle
+  EXPECT_TRUE(fullCircles(plain).empty());  // a turn at a goal is to a heading, at most half a circle
   EXPECT_EQ(plain_sim.statistics().look_arounds, 0);
-  const int circles = fullCircles(looking, &rooms);
-  EXPECT_GE(circles, 2);
-  EXPECT_EQ(circles, sim.statistics().look_arounds);
+  const std::vector<int> rooms = fullCircles(looking);
+  EXPECT_GE(rooms.size(), 2u);
+  EXPECT_EQ(static_cast<int>(rooms.size()), sim.statistics().look_arounds);
   // In rooms, not the corridor (room 0), and once per room.
   for (const int r : rooms)
   {

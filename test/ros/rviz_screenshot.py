@@ -47,7 +47,7 @@ def near(rgb, ref, tolerance):
 
 
 def disable_display(config_text, display_class):
-    """config_text (an .rviz file) with the first enabled display of display_class (e.g. rviz/MarkerArray) disabled."""
+    """config_text (an .rviz file) with every enabled display of display_class (e.g. rviz/MarkerArray) disabled."""
     return re.sub(r'(Class: %s\n(?:\s+.*\n)*?\s+Enabled: )true' % re.escape(display_class), r'\1false', config_text)
 
 

@@ -4,13 +4,21 @@
 Skips (with the reason) when ~data ($SEMANTIC_PLACES_DATA) is empty or lacks the Intel bag and map.
 1. The system's outputs on the Intel bag: /map (the labelled drawing, frame map), /particlecloud (frame map),
    /place (the classifier's labels) and /place_markers.
-2. rviz with ~config (rviz/semantic_places_system.rviz): screenshots every 2 s until the map's free grey covers
-   MIN_MAP_PIXELS, the particle green (120; 255; 0) ~min_particle_pixels and the place-label colours of the
-   classifier's palette (corridor, room, doorway) ~min_label_pixels more than in the control; rviz must keep running.
-3. Control: the same config with the PoseArray and every MarkerArray display disabled: the map stays, the particle
-   green (at most 20 pixels) and the label colours (at least ~min_label_pixels fewer) go.
+2. rviz with ~config (rviz/semantic_places_system.rviz), the bag playing: screenshots every 2 s until the map's free
+   grey covers MIN_MAP_PIXELS and the label colours (the fusion's room fills and the classifier's place markers)
+   2 x ~min_label_pixels; rviz must keep running.
+3. The particle cloud, with the bag paused: a filter that has converged on the real scans is a few pixels wide under
+   the mean pose's arrow at this zoom (0 green pixels in most shots), so whether a shot of a playing bag shows it
+   depends on the moment. The tester pauses the bag, waits for the last scan to pass the pipeline, resets the filter
+   to a wide Gaussian (the launch's initial covariance) around its estimate on /initialpose, checks the new cloud's
+   spread on /particlecloud, and the same rviz must then show ~min_particle_pixels of the particle green
+   (120; 255; 0). With no scans the filter does not update, so the cloud stays as published.
+4. Control: the same config with the PoseArray and every MarkerArray display disabled. Still paused (the wide cloud
+   on the latched topic): the map stays, the particle green goes (at most 20 pixels). Then the bag resumes and the
+   place markers flow again: the label colours are at least ~min_label_pixels fewer than in step 2.
 The screenshots go next to the test's XML result (build/test_results/semantic_places/).
 """
+import math
 import os
 import subprocess
 import sys
@@ -18,9 +26,10 @@ import time
 
 import rospy
 import rostest
-from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 from nav_msgs.msg import OccupancyGrid
 from semantic_places.msg import PlaceClassification
+from std_srvs.srv import SetBool
 from visualization_msgs.msg import MarkerArray
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -32,6 +41,19 @@ MAP_FREE_GREY = (192, 192, 192)  # free cells of the Map display, as rendered
 LABEL_COLOURS = [(255, 217, 0), (25, 102, 255), (255, 0, 255)]
 MIN_MAP_PIXELS = 10000
 TOLERANCE = 40
+# The wide cloud of step 3: the launch's initial covariance (system_real_bag.test), and the spread its particles must
+# have on /particlecloud before the shot (a converged filter has about 0.2-0.6 m on this bag).
+WIDE_VARIANCE_XY = 4.0
+WIDE_VARIANCE_YAW = 1.0
+MIN_WIDE_SPREAD = 1.0
+
+
+def cloud_spread(cloud):
+    """The root mean square distance of cloud's particles from their mean, in metres."""
+    n = len(cloud.poses)
+    mx = sum(p.position.x for p in cloud.poses) / n
+    my = sum(p.position.y for p in cloud.poses) / n
+    return math.sqrt(sum((p.position.x - mx) ** 2 + (p.position.y - my) ** 2 for p in cloud.poses) / n)
 
 
 def colour_pixels(png):
@@ -100,17 +122,27 @@ class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
         self.assertEqual(sorted(place.class_names), ['corridor', 'doorway', 'room'])
         self.assertGreaterEqual(place.raw_label, 0)
 
-        # 2. rviz with the shipped config.
-        counts, shot, elapsed = self.shootUntil(
-            config, 'system_real_bag.png', colour_pixels,
-            lambda c: c['particles'] >= min_particles and c['map'] >= MIN_MAP_PIXELS and c['labels'] >= 2 * min_labels,
-            24.0)
+        # 2. rviz with the shipped config, the bag playing: the map and the label colours.
+        self.startRviz(config)
+        counts, shot, elapsed = self.shootRunning(
+            'system_real_bag.png', lambda c: c['map'] >= MIN_MAP_PIXELS and c['labels'] >= 2 * min_labels, 24.0)
         rospy.loginfo('real bag shot %s after %.1f s: pixels %s', shot, elapsed, counts)
         self.assertGreaterEqual(counts['map'], MIN_MAP_PIXELS, 'rviz shows no map (%s) in %s' % (counts, shot))
-        self.assertGreaterEqual(counts['particles'], min_particles,
-                                'rviz shows no particle cloud (%s) in %s' % (counts, shot))
+        self.assertGreaterEqual(counts['labels'], 2 * min_labels, 'rviz shows no labels (%s) in %s' % (counts, shot))
 
-        # 3. Control: no PoseArray, no MarkerArray displays.
+        # 3. The particle cloud, the bag paused and the filter reset wide.
+        spread = self.pauseAndWidenCloud()
+        time.sleep(2.0)  # rviz draws the new cloud
+        self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
+        cloud_shot = self.shoot('system_real_bag_cloud.png')
+        self.stopRviz()
+        cloud_counts = colour_pixels(cloud_shot)
+        rospy.loginfo('cloud shot %s (spread %.2f m): pixels %s', cloud_shot, spread, cloud_counts)
+        self.assertGreaterEqual(cloud_counts['particles'], min_particles,
+                                'rviz shows no particle cloud (%s, spread %.2f m) in %s' %
+                                (cloud_counts, spread, cloud_shot))
+
+        # 4. Control: no PoseArray, no MarkerArray displays; first paused (the wide cloud), then playing (labels).
         with open(config) as f:
             text = f.read()
         control_text = rviz_screenshot.disable_display(rviz_screenshot.disable_display(text, 'rviz/PoseArray'),
@@ -122,18 +154,70 @@ class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
         self.startRviz(control)
         time.sleep(min(elapsed, 10.0) + 2.0)
         self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
+        paused_shot = self.shoot('system_real_bag_control_cloud.png')
+        paused_counts = colour_pixels(paused_shot)
+        rospy.loginfo('control shot %s (paused): pixels %s', paused_shot, paused_counts)
+        self.assertGreaterEqual(paused_counts['map'], MIN_MAP_PIXELS,
+                                'control rviz shows no map (%s) in %s' % (paused_counts, paused_shot))
+        self.assertLessEqual(paused_counts['particles'], 20,
+                             'particle green without the cloud display (%s) in %s' % (paused_counts, paused_shot))
+
+        self.pausePlayback(False)
+        rospy.wait_for_message('/place_markers', MarkerArray, timeout=20.0)
+        time.sleep(2.0)
+        self.assertIsNone(self.rviz.poll(), 'control rviz exited with %s' % self.rviz.returncode)
         control_shot = self.shoot('system_real_bag_control.png')
         self.stopRviz()
         control_counts = colour_pixels(control_shot)
-        rospy.loginfo('control shot %s: pixels %s', control_shot, control_counts)
-        self.assertGreaterEqual(control_counts['map'], MIN_MAP_PIXELS,
-                                'control rviz shows no map (%s) in %s' % (control_counts, control_shot))
-        self.assertLessEqual(control_counts['particles'], 20,
-                             'particle green without the cloud display (%s) in %s' % (control_counts, control_shot))
+        rospy.loginfo('control shot %s (playing): pixels %s', control_shot, control_counts)
         self.assertGreaterEqual(counts['labels'] - control_counts['labels'], min_labels,
                                 'place label colours: %d pixels with the markers (%s), %d without (%s)' %
                                 (counts['labels'], shot, control_counts['labels'], control_shot))
 
+    def shootRunning(self, name, good_enough, timeout):
+        """Shoots the running rviz to name every 2 s until good_enough(colour_pixels(shot)) or timeout seconds;
+        rviz must keep running. Returns (the last counts, the shot's path, the seconds since the first wait)."""
+        start = time.time()
+        counts, shot = None, None
+        while time.time() - start < timeout:
+            time.sleep(2.0)
+            self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
+            shot = self.shoot(name)
+            counts = colour_pixels(shot)
+            if good_enough(counts):
+                break
+        return counts, shot, time.time() - start
+
+    def pausePlayback(self, pause):
+        """Pauses (True) or resumes (False) rosbag play through its pause_playback service."""
+        rospy.wait_for_service('/play/pause_playback', timeout=10.0)
+        response = rospy.ServiceProxy('/play/pause_playback', SetBool)(pause)
+        self.assertTrue(response.success, 'rosbag play refused pause=%s: %s' % (pause, response.message))
+
+    def pauseAndWidenCloud(self):
+        """Pauses the bag, lets the last scan through, resets the filter to a wide Gaussian around its estimate and
+        returns the spread (m) of the cloud it then publishes, which must be at least MIN_WIDE_SPREAD."""
+        self.pausePlayback(True)
+        time.sleep(2.0)  # a scan already played goes through the features, the classifier and the filter
+        estimate = rospy.wait_for_message('/amcl_pose', PoseWithCovarianceStamped, timeout=10.0)  # latched
+        wide = PoseWithCovarianceStamped()
+        wide.header.frame_id = 'map'
+        wide.pose.pose = estimate.pose.pose
+        wide.pose.covariance[0] = wide.pose.covariance[7] = WIDE_VARIANCE_XY
+        wide.pose.covariance[35] = WIDE_VARIANCE_YAW
+        clouds = []
+        sub = rospy.Subscriber('/particlecloud', PoseArray, clouds.append)
+        # Latched: the localizer gets the one message however long the connection takes.
+        self.initial_pose_pub = rospy.Publisher('/initialpose', PoseWithCovarianceStamped, queue_size=1, latch=True)
+        self.initial_pose_pub.publish(wide)
+        deadline = time.time() + 10.0
+        while time.time() < deadline and not (clouds and cloud_spread(clouds[-1]) >= MIN_WIDE_SPREAD):
+            time.sleep(0.1)
+        sub.unregister()
+        self.assertTrue(clouds, 'no /particlecloud after /initialpose')
+        spread = cloud_spread(clouds[-1])
+        self.assertGreaterEqual(spread, MIN_WIDE_SPREAD, 'the cloud after /initialpose is %.2f m wide' % spread)
+        return spread
 
 if __name__ == '__main__':
     rospy.init_node('rviz_real_bag_test')

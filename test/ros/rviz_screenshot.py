@@ -98,8 +98,17 @@ class RvizScreenshotTest(unittest.TestCase):
         rviz must be running at every shot and at the end; it is stopped before returning.
         Returns (the last measure, the shot's path, the seconds since rviz started).
         """
-        start = time.time()
         self.startRviz(config)
+        result = self.shootRunning(name, measure, good_enough, timeout)
+        self.stopRviz()
+        return result
+
+    def shootRunning(self, name, measure, good_enough, timeout):
+        """Shoots the running rviz to name every 2 s until good_enough(measure(shot)) or timeout seconds, and leaves
+        it running; rviz must be running at every shot and at the end.
+        Returns (the last measure, the shot's path, the seconds since the call).
+        """
+        start = time.time()
         measured, shot = None, None
         while time.time() - start < timeout:
             time.sleep(2.0)
@@ -110,7 +119,6 @@ class RvizScreenshotTest(unittest.TestCase):
                 break
         elapsed = time.time() - start
         self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-        self.stopRviz()
         return measured, shot, elapsed
 
     def shootControl(self, config, display_class, name, seconds):

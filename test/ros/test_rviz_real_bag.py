@@ -125,7 +125,8 @@ class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
         # 2. rviz with the shipped config, the bag playing: the map and the label colours.
         self.startRviz(config)
         counts, shot, elapsed = self.shootRunning(
-            'system_real_bag.png', lambda c: c['map'] >= MIN_MAP_PIXELS and c['labels'] >= 2 * min_labels, 24.0)
+            'system_real_bag.png', colour_pixels,
+            lambda c: c['map'] >= MIN_MAP_PIXELS and c['labels'] >= 2 * min_labels, 24.0)
         rospy.loginfo('real bag shot %s after %.1f s: pixels %s', shot, elapsed, counts)
         self.assertGreaterEqual(counts['map'], MIN_MAP_PIXELS, 'rviz shows no map (%s) in %s' % (counts, shot))
         self.assertGreaterEqual(counts['labels'], 2 * min_labels, 'rviz shows no labels (%s) in %s' % (counts, shot))
@@ -173,20 +174,6 @@ class RvizRealBag(rviz_screenshot.RvizScreenshotTest):
         self.assertGreaterEqual(counts['labels'] - control_counts['labels'], min_labels,
                                 'place label colours: %d pixels with the markers (%s), %d without (%s)' %
                                 (counts['labels'], shot, control_counts['labels'], control_shot))
-
-    def shootRunning(self, name, good_enough, timeout):
-        """Shoots the running rviz to name every 2 s until good_enough(colour_pixels(shot)) or timeout seconds;
-        rviz must keep running. Returns (the last counts, the shot's path, the seconds since the first wait)."""
-        start = time.time()
-        counts, shot = None, None
-        while time.time() - start < timeout:
-            time.sleep(2.0)
-            self.assertIsNone(self.rviz.poll(), 'rviz exited with %s' % self.rviz.returncode)
-            shot = self.shoot(name)
-            counts = colour_pixels(shot)
-            if good_enough(counts):
-                break
-        return counts, shot, time.time() - start
 
     def pausePlayback(self, pause):
         """Pauses (True) or resumes (False) rosbag play through its pause_playback service."""

@@ -1,7 +1,8 @@
-"""Screenshots of rviz under the Xvfb display of xvfb-run, shared by the rviz testers in test/ros.
+"""Screenshots of rviz on an Xvfb display (xvfb-run's, or the tester's own), shared by the rviz testers in test/ros.
 
-Used by test_rviz_markers.py, test_rviz_localization.py and test_semantic_map_rviz.py (rostests rviz_markers.test,
-rviz_localization.test, rviz_system.test and semantic_map_rviz.test). A tester derives from RvizScreenshotTest and
+Used by test_rviz_markers.py, test_rviz_localization.py, test_semantic_map_rviz.py and test_rviz_real_bag.py
+(rostests rviz_markers.test, rviz_localization.test, rviz_system.test, semantic_map_rviz.test and
+system_real_bag.test). A tester derives from RvizScreenshotTest and
 keeps its own checks and thresholds; this module only starts and stops rviz, takes the shots (ImageMagick
 `import -window root`) and reads their colour histograms (ImageMagick `convert ... histogram:info:-`).
 Import it from a tester with the tester's own folder on sys.path:
